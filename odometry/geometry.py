@@ -52,7 +52,7 @@ class ChairGeometry:
     def __post_init__(self) -> None:
         for f in fields(self):
             _check_positive_finite("geometry", f.name, getattr(self, f.name))
-        if self.decoding not in (1, 2, 4):
+        if not isinstance(self.decoding, int) or self.decoding not in (1, 2, 4):
             raise ConfigError(f"geometry.decoding must be 1, 2 or 4, got {self.decoding!r}")
         if not isinstance(self.pulses_per_rev, int):
             raise ConfigError(

@@ -1,0 +1,134 @@
+"""The batch estimator: the streaming pipeline vectorised over whole arrays.
+
+It applies the same stages with the same floating-point operations in the same order as
+:class:`odometry.estimator.OdometryEstimator`, so the two agree to rounding (a property test
+holds them to 1e-9 m). Only the loop over epochs is in Python; there are few of them.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from odometry.errors import ConfigError
+from odometry.estimator import Pose
+from odometry.geometry import ChairGeometry
+from odometry.integrators import integrate
+from odometry.kinematics import forward
+from odometry.profile import Profile
+from odometry.trajectory import Trajectory
+
+
+def _epoch_starts(epoch: np.ndarray) -> np.ndarray:
+    """Indices where a new epoch segment begins (any change of the epoch value)."""
+    changes = np.flatnonzero(epoch[1:] != epoch[:-1]) + 1
+    return np.concatenate(([0], changes, [epoch.shape[0]]))
+
+
+def _accepted(t: np.ndarray) -> np.ndarray:
+    """Mask of samples whose time exceeds every earlier one of the segment (finite only)."""
+    # The last accepted time is the running maximum of all earlier times, since a skipped
+    # sample is never above it; fmax ignores NaN like the streaming comparison does.
+    earlier = np.fmax.accumulate(np.concatenate(([-np.inf], t[:-1])))
+    return (t > earlier) & (t != np.inf)
+
+
+def _segment_ticks(
+    t: np.ndarray, left: np.ndarray, right: np.ndarray, profile: Profile, rpc: float
+) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """Ticks of one epoch: (start time, tick times, dt, left and right speeds [rad/s])."""
+    ok = _accepted(t)
+    ta, la, ra = t[ok], left[ok], right[ok]
+    if ta.shape[0] == 0:
+        return None
+    if profile.update.every_sample:
+        ticks = np.arange(1, ta.shape[0])
+    else:
+        k = profile.update.tick_indices(ta, ta[0])
+        ticks = np.flatnonzero(k[1:] > k[:-1]) + 1
+    prev = np.concatenate(([0], ticks[:-1])).astype(np.intp)
+    if profile.speed.kind == "window":
+        oldest = np.searchsorted(ta, ta[ticks] - profile.speed.window_s, side="left")
+        ref = np.minimum(oldest, ticks - 1)
+    else:
+        ref = prev
+    span = ta[ticks] - ta[ref]
+    wl = (la[ticks] - la[ref]) * rpc / span
+    wr = (ra[ticks] - ra[ref]) * rpc / span
+    return ta[0], ta[ticks], ta[ticks] - ta[prev], wl, wr
+
+
+def estimate_batch(
+    t: np.ndarray,
+    left_ticks: np.ndarray,
+    right_ticks: np.ndarray,
+    epoch: np.ndarray,
+    profile: Profile,
+    geometry: ChairGeometry | None = None,
+    start: Pose | None = None,
+) -> Trajectory:
+    """Estimate a whole trajectory from arrays of encoder samples.
+
+    Args:
+        t: Device times [s], shape (N,).
+        left_ticks: Cumulative left counts [counts], int64, shape (N,).
+        right_ticks: Cumulative right counts [counts], int64, shape (N,).
+        epoch: Epoch of each sample, shape (N,).
+        profile: Odometry profile.
+        geometry: Chair geometry; default the profile's, else the nominal one.
+        start: Initial pose; default the origin.
+
+    Returns:
+        The start pose at the first accepted sample's time, then one row per update tick, with
+        ``v`` [m/s] and ``omega`` [rad/s] (0 on the start row).
+
+    Raises:
+        ConfigError: The arrays are not 1-D of one length.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    left = np.asarray(left_ticks, dtype=np.int64)
+    right = np.asarray(right_ticks, dtype=np.int64)
+    epoch = np.asarray(epoch)
+    if t.ndim != 1 or not (t.shape == left.shape == right.shape == epoch.shape):
+        raise ConfigError(
+            "t, left_ticks, right_ticks and epoch must be 1-D arrays of one length, got shapes "
+            f"{t.shape}, {left.shape}, {right.shape}, {epoch.shape}"
+        )
+    geometry = geometry or profile.geometry or ChairGeometry()
+    start = start or Pose()
+    rpc = geometry.rad_per_count
+    parts = []
+    bounds = _epoch_starts(epoch) if t.shape[0] else np.array([0, 0])
+    for lo, hi in itertools.pairwise(bounds):
+        seg = _segment_ticks(t[lo:hi], left[lo:hi], right[lo:hi], profile, rpc)
+        if seg is not None:
+            parts.append(seg)
+    t0 = parts[0][0] if parts else start.t
+    if parts:
+        tt, dt, wl, wr = (np.concatenate([p[i] for p in parts]) for i in range(1, 5))
+    else:
+        tt = dt = wl = wr = np.empty(0)
+    if not profile.rpm_map.is_identity:
+        wl, wr = profile.rpm_map.apply_array(wl, wr)
+    wl, wr = profile.equaliser.apply_array(wl, wr)
+    g = geometry
+    v, omega = forward(wl, wr, g.left_radius_m, g.right_radius_m, g.separation_m)
+    dtheta = profile.heading_gain.gain * (omega * dt)
+    x, y, th = integrate(
+        profile.integrator.method,
+        start.x,
+        start.y,
+        start.heading_unwrapped,
+        v * dt,
+        dtheta,
+        profile.integrator.small_angle_rad,
+    )
+    return Trajectory.from_unwrapped(
+        np.concatenate(([t0], tt)),
+        np.concatenate(([start.x], x)),
+        np.concatenate(([start.y], y)),
+        np.concatenate(([start.heading_unwrapped], th)),
+        np.concatenate(([0.0], v)),
+        np.concatenate(([0.0], dtheta / dt)),
+    )

@@ -1,0 +1,241 @@
+"""The streaming odometry estimator: encoder samples in one at a time, pose and twist out.
+
+Per sample it does only float arithmetic (no numpy), so it keeps up with any serial rate; the
+pipeline stages of :mod:`odometry.stages` run once per update tick.
+
+Stream rules (DESIGN.md, the seam):
+
+- a sample whose time is not later than the previous accepted one of its epoch (or is NaN or
+  infinite) is counted in ``stats.skipped_time`` and ignored;
+- a new epoch (the device rebooted, its counts restarted) starts differencing afresh from its
+  first sample: the pose is kept, never jumped, and no motion is invented across the gap.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from odometry.geometry import ChairGeometry
+from odometry.kinematics import forward
+from odometry.profile import Profile
+from odometry.samples import EncoderSample
+from odometry.stages import wrap_heading
+from odometry.trajectory import Trajectory
+
+_NO_EPOCH = object()
+
+
+@dataclass(frozen=True, slots=True)
+class Pose:
+    """Planar pose of ``base_link`` in ``odom``.
+
+    Attributes:
+        t: Time the pose refers to [s] (device time of the last update).
+        x: Position [m].
+        y: Position [m].
+        heading: Yaw in (-pi, pi] [rad], counter-clockwise positive.
+        heading_unwrapped: Continuous yaw [rad]; defaults to ``heading``.
+    """
+
+    t: float = 0.0
+    x: float = 0.0
+    y: float = 0.0
+    heading: float = 0.0
+    heading_unwrapped: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.heading_unwrapped is None:
+            object.__setattr__(self, "heading_unwrapped", self.heading)
+
+
+@dataclass(frozen=True, slots=True)
+class Twist:
+    """Body velocity over the last update.
+
+    Attributes:
+        v: Forward speed [m/s].
+        omega: Yaw rate after the heading gain [rad/s], counter-clockwise positive.
+    """
+
+    v: float = 0.0
+    omega: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class EstimatorStats:
+    """Counters of a stream.
+
+    Attributes:
+        samples: Samples passed to ``update`` [-].
+        updates: Pose updates (integration steps) [-].
+        skipped_time: Samples skipped because their time did not increase [-].
+        epochs: Epochs seen (first one included) [-].
+    """
+
+    samples: int
+    updates: int
+    skipped_time: int
+    epochs: int
+
+
+class OdometryEstimator:
+    """Streaming wheel odometry for one profile.
+
+    Args:
+        profile: The pipeline's stages and parameters.
+        geometry: Chair geometry; default the profile's, else the nominal :class:`ChairGeometry`.
+        start: Initial pose; default the origin.
+    """
+
+    def __init__(
+        self, profile: Profile, geometry: ChairGeometry | None = None, start: Pose | None = None
+    ) -> None:
+        self.profile = profile
+        self.geometry = geometry or profile.geometry or ChairGeometry()
+        g = self.geometry
+        self._rpc = g.rad_per_count  # [rad/count]
+        self._rl, self._rr, self._b = g.left_radius_m, g.right_radius_m, g.separation_m  # [m]
+        self._interval = profile.update.interval_s  # [s]
+        self._tick_index = profile.update.tick_index
+        self._every = profile.update.every_sample
+        self._window = profile.speed.kind == "window"
+        self._window_s = profile.speed.window_s  # [s]
+        self._rpm = None if profile.rpm_map.is_identity else profile.rpm_map.apply
+        self._equalise = profile.equaliser.apply if profile.equaliser.enabled else None
+        self._gain = profile.heading_gain.gain  # [-]
+        self._step = profile.integrator.step
+        self._small = profile.integrator.small_angle_rad  # [rad]
+        self._n = self._updates = self._skipped = self._epochs = 0
+        self._epoch: object = _NO_EPOCH
+        self._last_t = -math.inf  # last accepted time of this epoch [s]
+        self._has_ref = False
+        self._t0 = self._k = 0.0  # epoch start [s], grid index of the last tick [-]
+        self._ref = (0.0, 0, 0)  # (t [s], left, right [counts]) at the last tick
+        self._buf: deque[tuple[float, int, int]] = deque()
+        self._v = self._omega = 0.0
+        self.reset(start or Pose())
+
+    def reset(self, pose: Pose | None = None) -> None:
+        """Set the pose (the origin when None); the encoder reference and stats are kept.
+
+        The next update measures the motion since the last update tick, so setting the pose
+        mid-stream loses no counts.
+        """
+        pose = pose or Pose(t=getattr(self, "_t", 0.0))
+        self._t, self._x, self._y = pose.t, pose.x, pose.y
+        self._th = pose.heading_unwrapped
+
+    @property
+    def pose(self) -> Pose:
+        """The current pose [s, m, m, rad, rad]."""
+        return Pose(self._t, self._x, self._y, wrap_heading(self._th), self._th)
+
+    @property
+    def twist(self) -> Twist:
+        """The body velocity over the last update [m/s, rad/s]."""
+        return Twist(self._v, self._omega)
+
+    @property
+    def stats(self) -> EstimatorStats:
+        """Counters of the stream so far."""
+        return EstimatorStats(self._n, self._updates, self._skipped, self._epochs)
+
+    def update(self, sample: EncoderSample) -> bool:
+        """Feed one sample.
+
+        Args:
+            sample: The next encoder reading.
+
+        Returns:
+            True when an update tick integrated the pose, False otherwise.
+        """
+        self._n += 1
+        t = sample.t
+        if sample.epoch != self._epoch:
+            self._epoch = sample.epoch
+            self._epochs += 1
+            self._last_t = -math.inf
+            self._has_ref = False
+        if not t > self._last_t or t == math.inf:
+            self._skipped += 1
+            return False
+        self._last_t = t
+        left, right = sample.left_ticks, sample.right_ticks
+        if not self._has_ref:
+            self._has_ref = True
+            self._t0, self._k, self._ref, self._t = t, 0, (t, left, right), t
+            if self._window:
+                self._buf.clear()
+                self._buf.append((t, left, right))
+            return False
+        buf = self._buf
+        if self._window:
+            buf.append((t, left, right))
+            oldest = t - self._window_s
+            while len(buf) > 2 and buf[0][0] < oldest:
+                buf.popleft()
+        if not self._every:
+            k = self._tick_index(t, self._t0)
+            if k <= self._k:
+                return False
+            self._k = k
+        t_ref, l_ref, r_ref = buf[0] if self._window else self._ref
+        span = t - t_ref
+        rpc = self._rpc
+        wl = (left - l_ref) * rpc / span
+        wr = (right - r_ref) * rpc / span
+        dt = t - self._ref[0]
+        self._ref = (t, left, right)
+        self._advance(t, dt, wl, wr)
+        return True
+
+    def _advance(self, t: float, dt: float, wl: float, wr: float) -> None:
+        """Run the per-tick stages on measured wheel speeds [rad/s] over ``dt`` [s]."""
+        if self._rpm is not None:
+            wl, wr = self._rpm(wl, wr)
+        if self._equalise is not None:
+            wl, wr = self._equalise(wl, wr)
+        v, omega = forward(wl, wr, self._rl, self._rr, self._b)
+        dtheta = self._gain * (omega * dt)
+        self._x, self._y = self._step(self._x, self._y, self._th, v * dt, dtheta, self._small)
+        self._th += dtheta
+        self._v, self._omega, self._t = v, dtheta / dt, t
+        self._updates += 1
+
+
+def estimate_stream(
+    samples: Iterable[EncoderSample],
+    profile: Profile,
+    geometry: ChairGeometry | None = None,
+    start: Pose | None = None,
+) -> Trajectory:
+    """Run the streaming estimator over samples and collect its poses.
+
+    Rows: the start pose at the first accepted sample's time, then one per update, exactly the
+    rows :func:`odometry.batch.estimate_batch` returns.
+
+    Args:
+        samples: The encoder stream.
+        profile: Odometry profile.
+        geometry: Chair geometry (see :class:`OdometryEstimator`).
+        start: Initial pose; default the origin.
+
+    Returns:
+        The estimated trajectory with ``v`` [m/s] and ``omega`` [rad/s] per row.
+    """
+    est = OdometryEstimator(profile, geometry, start)
+    rows: list[tuple[float, ...]] = []
+    for sample in samples:
+        if est.update(sample):
+            rows.append((est._t, est._x, est._y, est._th, est._v, est._omega))
+        elif not rows and est._has_ref:
+            rows.append((est._t, est._x, est._y, est._th, 0.0, 0.0))
+    if not rows:
+        rows.append((est._t, est._x, est._y, est._th, 0.0, 0.0))
+    t, x, y, th, v, omega = np.array(rows, dtype=np.float64).T
+    return Trajectory.from_unwrapped(t, x, y, th, v, omega)

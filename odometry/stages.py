@@ -1,0 +1,239 @@
+"""The paper's filters and calibrations as named, separately testable stages.
+
+Order in the pipeline (DESIGN.md, "The paper's pipeline as named stages"):
+
+1. :class:`UpdateInterval`: which samples are update ticks (paper: every 1.0 s).
+2. :class:`SpeedSource`: wheel speeds at a tick, from counts over the whole interval or from a
+   short window before the tick held for the interval (a microcontroller reporting rpm).
+3. :class:`RpmMap`: per-wheel linear tachometer calibration, ``true = gain * measured + offset``.
+4. :class:`Equaliser`: the paper's straight-line filter, both wheels set to their mean when they
+   differ by less than a threshold.
+5. kinematics (paper eq. 2, :mod:`odometry.kinematics`), then :class:`HeadingGain` on the
+   heading increment, then the integrator (:mod:`odometry.integrators`).
+6. :func:`wrap_heading`: the reported heading in (-pi, pi]; the unwrapped heading is kept.
+
+Every stage that works per tick has a scalar form (streaming) and an array form (batch) with the
+same floating-point operations, so the two estimators agree to rounding.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from odometry.errors import ConfigError
+
+SPEED_SOURCES = ("counts", "window")
+
+#: rpm to rad/s [rad/s per rpm].
+RPM_TO_RAD_S = 2.0 * math.pi / 60.0
+
+#: Tolerance on the tick grid, as a fraction of the interval [-]: a sample latched at
+#: ``k * interval`` that rounds to just below it still counts as tick ``k``.
+TICK_TOLERANCE = 1e-9
+
+
+def _require(owner: str, name: str, value: object, minimum: float, strict: bool) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(f"{owner}.{name} must be a number, got {value!r}")
+    ok = value > minimum if strict else value >= minimum
+    if not (math.isfinite(value) and ok):
+        op = ">" if strict else ">="
+        raise ConfigError(f"{owner}.{name} must be {op} {minimum:g} and finite, got {value!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class UpdateInterval:
+    """How often the pose is updated.
+
+    Ticks lie on a grid anchored at the first sample of each epoch: a sample is a tick when
+    ``floor((t - t0) / interval_s)`` exceeds the value at the previous tick. The step then spans
+    the real elapsed time since that tick, so a late sample loses nothing.
+
+    Attributes:
+        interval_s: Update interval [s]; 0 updates at every sample.
+    """
+
+    interval_s: float = 0.02
+
+    def __post_init__(self) -> None:
+        _require("update", "interval_s", self.interval_s, 0.0, strict=False)
+
+    @property
+    def every_sample(self) -> bool:
+        """True when every accepted sample is an update tick."""
+        return self.interval_s == 0
+
+    def tick_index(self, t: float, t0: float) -> int:
+        """Grid index of time ``t`` [s] for an epoch that started at ``t0`` [s] (interval > 0)."""
+        return math.floor((t - t0) / self.interval_s + TICK_TOLERANCE)
+
+    def tick_indices(self, t: np.ndarray, t0: float) -> np.ndarray:
+        """Array form of :meth:`tick_index` [-]."""
+        return np.floor((t - t0) / self.interval_s + TICK_TOLERANCE)
+
+
+@dataclass(frozen=True, slots=True)
+class SpeedSource:
+    """Where the wheel speeds of an update come from.
+
+    ``"counts"``: counts differenced over the whole update interval; no motion between ticks is
+    lost. ``"window"``: the speed over the last ``window_s`` of samples before the tick (from the
+    oldest sample inside the window, or the previous sample when none is), held for the whole
+    interval, as a microcontroller that reports rpm does. With a 1 s interval a 2 s turn is
+    then judged by two or three instants (DESIGN.md, hypothesis a).
+
+    Attributes:
+        kind: ``"counts"`` or ``"window"``.
+        window_s: Length of the speed-measurement window [s] (``"window"`` only), > 0.
+    """
+
+    kind: str = "counts"
+    window_s: float = 0.1
+
+    def __post_init__(self) -> None:
+        if self.kind not in SPEED_SOURCES:
+            raise ConfigError(f"speed.source must be one of {SPEED_SOURCES}, got {self.kind!r}")
+        _require("speed", "window_s", self.window_s, 0.0, strict=True)
+
+
+def _map_scalar(w: float, gain: float, offset_rad_s: float) -> float:
+    if w == 0.0:
+        return 0.0
+    return math.copysign(max(gain * abs(w) + offset_rad_s, 0.0), w)
+
+
+def _map_array(w: np.ndarray, gain: float, offset_rad_s: float) -> np.ndarray:
+    mapped = np.copysign(np.maximum(gain * np.abs(w) + offset_rad_s, 0.0), w)
+    return np.where(w == 0.0, 0.0, mapped)
+
+
+@dataclass(frozen=True, slots=True)
+class RpmMap:
+    """Per-wheel tachometer calibration: ``true_rpm = gain * measured_rpm + offset_rpm``.
+
+    The fit (Table I) is made on forward speeds; the map is applied to the speed magnitude and
+    keeps its sign, so reversing mirrors forward driving and a wheel at rest stays at rest. An
+    offset that would reverse a slow wheel gives 0 instead.
+
+    Attributes:
+        left_gain: Left wheel slope [-], > 0.
+        left_offset_rpm: Left wheel intercept [rpm].
+        right_gain: Right wheel slope [-], > 0.
+        right_offset_rpm: Right wheel intercept [rpm].
+    """
+
+    left_gain: float = 1.0
+    left_offset_rpm: float = 0.0
+    right_gain: float = 1.0
+    right_offset_rpm: float = 0.0
+
+    def __post_init__(self) -> None:
+        for side in ("left", "right"):
+            _require("rpm_map", f"{side}_gain", getattr(self, f"{side}_gain"), 0.0, strict=True)
+            offset = getattr(self, f"{side}_offset_rpm")
+            if isinstance(offset, bool) or not isinstance(offset, int | float):
+                raise ConfigError(f"rpm_map.{side}_offset_rpm must be a number, got {offset!r}")
+            if not math.isfinite(offset):
+                raise ConfigError(f"rpm_map.{side}_offset_rpm must be finite, got {offset!r}")
+
+    @property
+    def is_identity(self) -> bool:
+        """True when the map changes nothing."""
+        return (self.left_gain, self.left_offset_rpm, self.right_gain, self.right_offset_rpm) == (
+            1.0,
+            0.0,
+            1.0,
+            0.0,
+        )
+
+    def apply(self, left_rad_s: float, right_rad_s: float) -> tuple[float, float]:
+        """Calibrated ``(left, right)`` wheel speeds [rad/s] from measured ones [rad/s]."""
+        return (
+            _map_scalar(left_rad_s, self.left_gain, self.left_offset_rpm * RPM_TO_RAD_S),
+            _map_scalar(right_rad_s, self.right_gain, self.right_offset_rpm * RPM_TO_RAD_S),
+        )
+
+    def apply_array(
+        self, left_rad_s: np.ndarray, right_rad_s: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Array form of :meth:`apply` [rad/s]."""
+        return (
+            _map_array(left_rad_s, self.left_gain, self.left_offset_rpm * RPM_TO_RAD_S),
+            _map_array(right_rad_s, self.right_gain, self.right_offset_rpm * RPM_TO_RAD_S),
+        )
+
+
+@dataclass(frozen=True, slots=True)
+class Equaliser:
+    """The paper's straight-line filter: near-equal wheel speeds are set to their mean.
+
+    Attributes:
+        enabled: Whether the filter runs.
+        threshold_rad_s: When ``|right - left| < threshold_rad_s`` [rad/s] both wheels get the
+            mean speed (paper: 0.1 rad/s, the largest discrepancy in Table II), >= 0.
+    """
+
+    enabled: bool = False
+    threshold_rad_s: float = 0.1
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.enabled, bool):
+            raise ConfigError(f"equaliser.enabled must be true or false, got {self.enabled!r}")
+        _require("equaliser", "threshold_rad_s", self.threshold_rad_s, 0.0, strict=False)
+
+    def apply(self, left_rad_s: float, right_rad_s: float) -> tuple[float, float]:
+        """Filtered ``(left, right)`` wheel speeds [rad/s]."""
+        if self.enabled and abs(right_rad_s - left_rad_s) < self.threshold_rad_s:
+            mean = (left_rad_s + right_rad_s) / 2.0
+            return mean, mean
+        return left_rad_s, right_rad_s
+
+    def apply_array(
+        self, left_rad_s: np.ndarray, right_rad_s: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Array form of :meth:`apply` [rad/s]."""
+        if not self.enabled:
+            return left_rad_s, right_rad_s
+        near = np.abs(right_rad_s - left_rad_s) < self.threshold_rad_s
+        mean = (left_rad_s + right_rad_s) / 2.0
+        return np.where(near, mean, left_rad_s), np.where(near, mean, right_rad_s)
+
+
+@dataclass(frozen=True, slots=True)
+class HeadingGain:
+    """A proportional gain on every heading increment (paper: 3.2 from five 90-degree turns).
+
+    Attributes:
+        gain: Multiplier on the heading increment [-], > 0; 1.0 changes nothing.
+    """
+
+    gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        _require("heading", "gain", self.gain, 0.0, strict=True)
+
+    def apply(self, dtheta_rad: float | np.ndarray) -> float | np.ndarray:
+        """Corrected heading increment [rad] (scalar or array)."""
+        return self.gain * dtheta_rad
+
+
+def wrap_heading(theta_rad: float) -> float:
+    """Heading wrapped to (-pi, pi] [rad]."""
+    wrapped = theta_rad - 2.0 * math.pi * math.ceil((theta_rad - math.pi) / (2.0 * math.pi))
+    # Rounding can land a hair outside the interval for huge inputs; fold it back.
+    if wrapped <= -math.pi:
+        wrapped += 2.0 * math.pi
+    elif wrapped > math.pi:
+        wrapped -= 2.0 * math.pi
+    return wrapped
+
+
+def wrap_heading_array(theta_rad: np.ndarray) -> np.ndarray:
+    """Array form of :func:`wrap_heading` [rad]."""
+    theta_rad = np.asarray(theta_rad, dtype=np.float64)
+    wrapped = theta_rad - 2.0 * np.pi * np.ceil((theta_rad - np.pi) / (2.0 * np.pi))
+    wrapped = np.where(wrapped <= -np.pi, wrapped + 2.0 * np.pi, wrapped)
+    return np.where(wrapped > np.pi, wrapped - 2.0 * np.pi, wrapped)

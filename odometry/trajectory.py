@@ -1,0 +1,95 @@
+"""A planar trajectory as arrays: the one type both ground truth and estimates use."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from odometry.errors import ConfigError
+from odometry.stages import wrap_heading_array
+
+
+def _column(name: str, values: object, n: int | None) -> np.ndarray:
+    arr = np.ascontiguousarray(values, dtype=np.float64)
+    if arr.ndim != 1:
+        raise ConfigError(f"trajectory.{name} must be 1-D, got shape {arr.shape}")
+    if n is not None and arr.shape[0] != n:
+        raise ConfigError(f"trajectory.{name} has {arr.shape[0]} rows, expected {n}")
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """Poses of ``base_link`` in the ``odom`` frame at increasing times.
+
+    Attributes:
+        t: Times [s], shape (N,), non-decreasing.
+        x: Positions along odom x [m], shape (N,).
+        y: Positions along odom y [m], shape (N,).
+        heading: Yaw wrapped to (-pi, pi] [rad], counter-clockwise positive.
+        heading_unwrapped: Continuous yaw [rad]; when None it is unwrapped from ``heading``
+            (valid when consecutive poses turn by less than pi).
+        v: Optional forward speed per row [m/s].
+        omega: Optional yaw rate per row [rad/s].
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    heading: np.ndarray
+    heading_unwrapped: np.ndarray | None = None
+    v: np.ndarray | None = None
+    omega: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        t = _column("t", self.t, None)
+        n = t.shape[0]
+        if n and np.any(np.diff(t) < 0):
+            raise ConfigError("trajectory.t must be non-decreasing")
+        set_ = object.__setattr__
+        set_(self, "t", t)
+        for name in ("x", "y", "heading"):
+            set_(self, name, _column(name, getattr(self, name), n))
+        if self.heading_unwrapped is None:
+            set_(self, "heading_unwrapped", np.unwrap(self.heading))
+        else:
+            set_(self, "heading_unwrapped", _column("heading_unwrapped", self.heading_unwrapped, n))
+        for name in ("v", "omega"):
+            if getattr(self, name) is not None:
+                set_(self, name, _column(name, getattr(self, name), n))
+
+    @classmethod
+    def from_unwrapped(
+        cls,
+        t: np.ndarray,
+        x: np.ndarray,
+        y: np.ndarray,
+        heading_unwrapped: np.ndarray,
+        v: np.ndarray | None = None,
+        omega: np.ndarray | None = None,
+    ) -> Trajectory:
+        """Build from a continuous heading [rad]; the wrapped heading is derived from it."""
+        hu = np.asarray(heading_unwrapped, dtype=np.float64)
+        return cls(t, x, y, wrap_heading_array(hu), hu, v, omega)
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    @property
+    def xy(self) -> np.ndarray:
+        """Positions as an (N, 2) array [m]."""
+        return np.column_stack([self.x, self.y])
+
+    def interpolate(self, t: np.ndarray) -> Trajectory:
+        """Poses at other times [s], linear in x, y and the unwrapped heading.
+
+        Times outside the trajectory are clamped to its first or last pose.
+        """
+        if len(self) == 0:
+            raise ConfigError("cannot interpolate an empty trajectory")
+        tq = np.asarray(t, dtype=np.float64)
+        hu = np.interp(tq, self.t, self.heading_unwrapped)
+        return Trajectory.from_unwrapped(
+            tq, np.interp(tq, self.t, self.x), np.interp(tq, self.t, self.y), hu
+        )
