@@ -2,11 +2,41 @@
 
 This package runs on the chair's computer; it must never import mujoco, gymnasium, rerun or
 serial (a test proves it).
+
+Typical use::
+
+    from odometry import OdometryEstimator, load_profile
+
+    est = OdometryEstimator(load_profile("default"))
+    for sample in samples:  # EncoderSample(t [s], left_ticks, right_ticks, epoch)
+        if est.update(sample):
+            print(est.pose)
 """
 
+from odometry.batch import estimate_batch
 from odometry.errors import ConfigError
+from odometry.estimator import EstimatorStats, OdometryEstimator, Pose, Twist, estimate_stream
 from odometry.geometry import ChairGeometry
 from odometry.kinematics import forward, inverse
+from odometry.profile import Profile, load_profile, profile_from_dict, profile_to_toml_dict
 from odometry.samples import EncoderSample
+from odometry.trajectory import Trajectory
 
-__all__ = ["ChairGeometry", "ConfigError", "EncoderSample", "forward", "inverse"]
+__all__ = [
+    "ChairGeometry",
+    "ConfigError",
+    "EncoderSample",
+    "EstimatorStats",
+    "OdometryEstimator",
+    "Pose",
+    "Profile",
+    "Trajectory",
+    "Twist",
+    "estimate_batch",
+    "estimate_stream",
+    "forward",
+    "inverse",
+    "load_profile",
+    "profile_from_dict",
+    "profile_to_toml_dict",
+]

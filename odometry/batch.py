@@ -42,13 +42,20 @@ def _segment_ticks(
     ta, la, ra = t[ok], left[ok], right[ok]
     if ta.shape[0] == 0:
         return None
+    window = profile.speed.kind == "window"
+    if profile.update.every_sample and not window:
+        # Every sample is a tick and the reference is the previous one: slices, no gathers.
+        span = ta[1:] - ta[:-1]
+        wl = (la[1:] - la[:-1]) * rpc / span
+        wr = (ra[1:] - ra[:-1]) * rpc / span
+        return ta[0], ta[1:], span, wl, wr
     if profile.update.every_sample:
         ticks = np.arange(1, ta.shape[0])
     else:
         k = profile.update.tick_indices(ta, ta[0])
         ticks = np.flatnonzero(k[1:] > k[:-1]) + 1
     prev = np.concatenate(([0], ticks[:-1])).astype(np.intp)
-    if profile.speed.kind == "window":
+    if window:
         oldest = np.searchsorted(ta, ta[ticks] - profile.speed.window_s, side="left")
         ref = np.minimum(oldest, ticks - 1)
     else:

@@ -139,22 +139,30 @@ def integrate(
     # Sequential cumulative sums (np.cumsum is not pairwise) reproduce the streaming
     # estimator's `theta += dtheta` bit for bit.
     theta = np.cumsum(np.concatenate(([theta0], dtheta)))
-    th0, th1 = theta[:-1], theta[1:]
+    th0 = theta[:-1]
     if method == "euler":
         dx, dy = ds * np.cos(th0), ds * np.sin(th0)
-    elif method in ("midpoint", "exact_arc"):
+    elif method == "midpoint":
         mid = th0 + dtheta / 2.0
         dx, dy = ds * np.cos(mid), ds * np.sin(mid)
-        if method == "exact_arc":
-            arc = np.abs(dtheta) >= small_angle_rad
-            radius = ds[arc] / dtheta[arc]
-            dx[arc] = radius * (np.sin(th1[arc]) - np.sin(th0[arc]))
-            dy[arc] = -(radius * (np.cos(th1[arc]) - np.cos(th0[arc])))
+    elif method == "exact_arc":
+        # One sine and cosine per pose instead of two per step; the few small-angle steps are
+        # then redone as midpoint steps.
+        sin_th, cos_th = np.sin(theta), np.cos(theta)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            radius = ds / dtheta
+            dx = radius * (sin_th[1:] - sin_th[:-1])
+            dy = -(radius * (cos_th[1:] - cos_th[:-1]))
+        small = np.flatnonzero(np.abs(dtheta) < small_angle_rad)
+        if small.size:
+            mid = th0[small] + dtheta[small] / 2.0
+            dx[small] = ds[small] * np.cos(mid)
+            dy[small] = ds[small] * np.sin(mid)
     else:
         raise ConfigError(f"integrator.method must be one of {METHODS}, got {method!r}")
     x = np.cumsum(np.concatenate(([x0], dx)))[1:]
     y = np.cumsum(np.concatenate(([y0], dy)))[1:]
-    return x, y, th1
+    return x, y, theta[1:]
 
 
 @dataclass(frozen=True, slots=True)

@@ -34,6 +34,8 @@ RPM_TO_RAD_S = 2.0 * math.pi / 60.0
 #: ``k * interval`` that rounds to just below it still counts as tick ``k``.
 TICK_TOLERANCE = 1e-9
 
+_TWO_PI = 2.0 * math.pi
+
 
 def _require(owner: str, name: str, value: object, minimum: float, strict: bool) -> None:
     if isinstance(value, bool) or not isinstance(value, int | float):
@@ -222,18 +224,20 @@ class HeadingGain:
 
 def wrap_heading(theta_rad: float) -> float:
     """Heading wrapped to (-pi, pi] [rad]."""
-    wrapped = theta_rad - 2.0 * math.pi * math.ceil((theta_rad - math.pi) / (2.0 * math.pi))
-    # Rounding can land a hair outside the interval for huge inputs; fold it back.
+    # Subtract the whole turns k = ceil((theta - pi) / 2 pi); rounding can leave the result a
+    # hair outside (-pi, pi], which the folds put back.
+    wrapped = theta_rad - _TWO_PI * math.ceil((theta_rad - math.pi) / _TWO_PI)
     if wrapped <= -math.pi:
-        wrapped += 2.0 * math.pi
-    elif wrapped > math.pi:
-        wrapped -= 2.0 * math.pi
+        return wrapped + _TWO_PI
+    if wrapped > math.pi:
+        return wrapped - _TWO_PI
     return wrapped
 
 
 def wrap_heading_array(theta_rad: np.ndarray) -> np.ndarray:
     """Array form of :func:`wrap_heading` [rad]."""
     theta_rad = np.asarray(theta_rad, dtype=np.float64)
-    wrapped = theta_rad - 2.0 * np.pi * np.ceil((theta_rad - np.pi) / (2.0 * np.pi))
-    wrapped = np.where(wrapped <= -np.pi, wrapped + 2.0 * np.pi, wrapped)
-    return np.where(wrapped > np.pi, wrapped - 2.0 * np.pi, wrapped)
+    # np.remainder is several times slower than this explicit form.
+    wrapped = theta_rad - _TWO_PI * np.ceil((theta_rad - np.pi) / _TWO_PI)
+    wrapped = np.where(wrapped <= -np.pi, wrapped + _TWO_PI, wrapped)
+    return np.where(wrapped > np.pi, wrapped - _TWO_PI, wrapped)
