@@ -1,0 +1,279 @@
+"""The chair twin: MuJoCo physics, the chair's controller, its brake and its encoders.
+
+One :meth:`ChairTwin.step` advances one control period. The drive train (setpoint ramp, speed
+loop, 24 V clamp, 30 N m limit) runs inside the engine (``dcmotor`` actuators); Python runs once
+per control period for what a chair's controller does at that rate: the command limits, the
+speed loop's slow integral (through the motors' torque feedforward) and the brake. Physics runs
+in ``mj_step(..., nstep=...)`` chunks split at the encoder latch instants, so no Python runs per
+physics step.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from odometry.errors import ConfigError
+from odometry.geometry import ChairGeometry
+from odometry.kinematics import inverse
+from odometry.samples import EncoderSample
+from wheelchair_sim.encoders import EncoderErrors, SimulatedEncoders
+from wheelchair_sim.model import ChairVariant, build_model
+from wheelchair_sim.twin_state import ChairLimits, TruthState, read_truth, slip_ratios
+
+__all__ = ["ChairLimits", "ChairTwin", "TruthState"]
+
+#: Integral gain of the speed loop, applied at the control rate [N m / rad] (README).
+SPEED_INTEGRAL_GAIN = 40.0
+#: Brakes are engaged only after this long with a zero command and a stopped chair [s].
+_SETTLE_S = 0.3
+
+
+class ChairTwin:
+    """The chair in MuJoCo with its controller, brakes and simulated encoders.
+
+    Args:
+        variant: Chair and floor; ``None`` for the nominal chair on a flat floor.
+        encoder_errors: Error sources of the encoders; ``None`` for ideal encoders.
+        control_dt: Control period [s]; a whole number of physics steps (0.002 s).
+        seed: Seed of the encoders' random error sources.
+        limits: Limits of the chair's controller; ``None`` for :class:`ChairLimits` defaults.
+    """
+
+    def __init__(
+        self,
+        variant: ChairVariant | None = None,
+        *,
+        encoder_errors: EncoderErrors | None = None,
+        control_dt: float = 0.02,
+        seed: int = 0,
+        limits: ChairLimits | None = None,
+    ) -> None:
+        self.variant = variant or ChairVariant()
+        self.limits = limits or ChairLimits()
+        self.model = build_model(self.variant)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self._dt = float(m.opt.timestep)
+        n = control_dt / self._dt
+        if not math.isfinite(n) or n < 1 or abs(n - round(n)) > 1e-6:
+            raise ConfigError(
+                f"control_dt must be a positive whole multiple of the {self._dt} s physics step, "
+                f"got {control_dt!r}"
+            )
+        self._nstep = round(n)
+        self.control_dt = self._nstep * self._dt
+        v = self.variant
+        self.geometry = ChairGeometry(v.left_radius_m, v.right_radius_m, v.wheel_separation_m)
+        r_nom = v.nominal_wheel_diameter_m / 2.0
+        self.nominal_geometry = ChairGeometry(r_nom, r_nom, v.wheel_separation_m)
+        self._jnt = [m.joint(f"{s}_wheel") for s in ("left", "right")]
+        self._qadr = [int(j.qposadr[0]) for j in self._jnt]
+        self._vadr = [int(j.dofadr[0]) for j in self._jnt]
+        self._motors = [m.actuator(f"{s}_motor").id for s in ("left", "right")]
+        self._ctrl = [int(m.actuator_ctrladr[a]) for a in self._motors]
+        self._act = [int(m.actuator_actadr[a]) for a in self._motors]
+        self._brakes = [m.equality(f"{s}_brake").id for s in ("left", "right")]
+        self._tyres = {m.geom(f"{s}_tyre").id: i for i, s in enumerate(("left", "right"))}
+        # dcmotor parameters: gainprm = [R, K, ..., kd at 6, Vmax at 7]; dynprm[7] = slewmax.
+        self._res = float(m.actuator_gainprm[self._motors[0], 0])
+        self._kmot = float(m.actuator_gainprm[self._motors[0], 1])
+        self._kd = float(m.actuator_gainprm[self._motors[0], 6])
+        self._vmax = float(m.actuator_gainprm[self._motors[0], 7])
+        self._tau_max = float(m.actuator_forcerange[self._motors[0], 1])
+        for a in self._motors:
+            m.actuator_dynprm[a, 7] = self.limits.max_accel_m_s2 / r_nom
+        self._free = m.joint("root").id if v.on_stand is False else -1
+        self._errors = encoder_errors or EncoderErrors()
+        self._encoders = SimulatedEncoders(self.nominal_geometry, self._errors, seed)
+        self._compress = self._errors.tyre_stiffness_n_per_m > 0
+        self._force6 = np.zeros(6)
+        self.reset()
+
+    # -- state -------------------------------------------------------------------------------
+
+    def reset(self, x: float = 0.0, y: float = 0.0, heading: float = 0.0) -> None:
+        """Put the chair at rest at a pose [m, m, rad], brakes on, encoders and clock at zero."""
+        m, d = self.model, self.data
+        mujoco.mj_resetDataKeyframe(m, d, m.key("home").id)
+        if self._free >= 0:
+            adr = int(m.jnt_qposadr[self._free])
+            d.qpos[adr : adr + 2] = (x, y)
+            d.qpos[adr + 3 : adr + 7] = (math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2))
+        self._cmd = (0.0, 0.0)
+        self._ff = [0.0, 0.0]
+        self._still = _SETTLE_S
+        self._set_brakes(True)
+        # Let the tyres settle into the floor (sub-millimetre) before the clock starts.
+        mujoco.mj_step(m, d, nstep=100)
+        d.qvel[:] = 0.0
+        d.time = 0.0
+        mujoco.mj_forward(m, d)
+        self._step = 0
+        self._encoders.reset(*self.wheel_angles, t=0.0)
+
+    @property
+    def time(self) -> float:
+        """Simulated time since reset [s]."""
+        return self._step * self._dt
+
+    @property
+    def wheel_angles(self) -> tuple[float, float]:
+        """True wheel angles (left, right) [rad], forward positive."""
+        q = self.data.qpos
+        return float(q[self._qadr[0]]), float(q[self._qadr[1]])
+
+    @property
+    def wheel_speeds(self) -> tuple[float, float]:
+        """True wheel speeds (left, right) [rad/s], forward positive."""
+        v = self.data.qvel
+        return float(v[self._vadr[0]]), float(v[self._vadr[1]])
+
+    @property
+    def motor_torques(self) -> tuple[float, float]:
+        """Torques the motors apply to the wheels (left, right) [N m]."""
+        f = self.data.actuator_force
+        return float(f[self._motors[0]]), float(f[self._motors[1]])
+
+    @property
+    def brake_engaged(self) -> bool:
+        """True while the parking brakes lock the wheels."""
+        return bool(self.data.eq_active[self._brakes[0]])
+
+    @property
+    def slip_ratios(self) -> tuple[float, float]:
+        """Longitudinal slip of each drive wheel (left, right) [-]; 0 rolling, 1 spinning."""
+        return slip_ratios(self.model, self.data, self._free, self.geometry, self.wheel_speeds)
+
+    @property
+    def tipped(self) -> bool:
+        """True when the chassis leans more than 30 degrees from the floor's normal."""
+        if self._free < 0:
+            return False
+        up = self.data.xmat[self.model.body("chassis").id].reshape(3, 3)[:, 2]
+        g = self.model.opt.gravity
+        return float(-up @ g / np.linalg.norm(g)) < math.cos(math.radians(30.0))
+
+    def truth(self) -> TruthState:
+        """Ground truth at ``base_link`` (odom frame = world frame), from the current qpos."""
+        return read_truth(self.model, self.data, self._free, self.time)
+
+    # -- commands ----------------------------------------------------------------------------
+
+    def command_twist(self, v: float, omega: float) -> None:
+        """Command forward speed [m/s] and yaw rate [rad/s], clipped to the chair's limits.
+
+        The controller converts them with the nominal geometry, as a real chair's does.
+        """
+        lim = self.limits
+        v = min(max(float(v), -lim.max_reverse_m_s), lim.max_forward_m_s)
+        omega = min(max(float(omega), -lim.max_yaw_rate_rad_s), lim.max_yaw_rate_rad_s)
+        g = self.nominal_geometry
+        left, right = inverse(v, omega, g.left_radius_m, g.right_radius_m, g.separation_m)
+        self.command_wheels(left, right)
+
+    def command_wheels(self, left_rad_s: float, right_rad_s: float) -> None:
+        """Command wheel speeds [rad/s]; both scale down together beyond the motors' limit."""
+        left, right = float(left_rad_s), float(right_rad_s)
+        if not (math.isfinite(left) and math.isfinite(right)):
+            raise ConfigError(f"wheel speed command must be finite, got {left!r}, {right!r}")
+        top = max(abs(left), abs(right))
+        if top > self.limits.max_wheel_rad_s:
+            scale = self.limits.max_wheel_rad_s / top
+            left, right = left * scale, right * scale
+        self._cmd = (left, right)
+
+    # -- stepping ----------------------------------------------------------------------------
+
+    def step(self) -> list[EncoderSample]:
+        """Advance one control period.
+
+        Returns:
+            The encoder samples the device latched in this period (dropped frames omitted).
+        """
+        m, d = self.model, self.data
+        self._control()
+        if self._compress:
+            self._encoders.set_loads(*self._tyre_loads())
+        samples: list[EncoderSample] = []
+        end = self._step + self._nstep
+        enc, dt = self._encoders, self._dt
+        qpos, qvel = d.qpos, d.qvel
+        ql, qr = self._qadr
+        vl, vr = self._vadr
+        while True:
+            t_s = enc.next_time
+            k = int(t_s / dt + 1e-9)
+            if k > end or (k == end and t_s > end * dt + 1e-12):
+                break
+            if k > self._step:
+                mujoco.mj_step(m, d, nstep=k - self._step)
+                self._step = k
+            # Between physics steps the angle advances at the current speed: the error is
+            # alpha dt^2 / 2, under 1e-4 of a count at the chair's accelerations.
+            frac = t_s - k * dt
+            sample = enc.latch(t_s, qpos[ql] + qvel[vl] * frac, qpos[qr] + qvel[vr] * frac)
+            if sample is not None:
+                samples.append(sample)
+        if end > self._step:
+            mujoco.mj_step(m, d, nstep=end - self._step)
+            self._step = end
+        return samples
+
+    def _control(self) -> None:
+        """The chair controller's work at the control rate: brake, then the speed integral."""
+        d = self.data
+        cmd = self._cmd
+        left_w, right_w = self.wheel_speeds
+        if cmd[0] != 0.0 or cmd[1] != 0.0:
+            self._still = 0.0
+            self._set_brakes(False)
+        elif not self.brake_engaged:
+            ramp_done = abs(d.act[self._act[0]]) < 1e-9 and abs(d.act[self._act[1]]) < 1e-9
+            stopped = max(abs(left_w), abs(right_w)) < self.limits.brake_engage_rad_s
+            self._still = self._still + self.control_dt if ramp_done and stopped else 0.0
+            if self._still >= _SETTLE_S:
+                self._set_brakes(True)
+        ctrl = d.ctrl
+        if self.brake_engaged:
+            self._ff = [0.0, 0.0]
+            ctrl[self._ctrl[0]] = ctrl[self._ctrl[1]] = 0.0
+            ctrl[self._ctrl[0] + 1] = ctrl[self._ctrl[1] + 1] = 0.0
+            return
+        for i, speed in enumerate((left_w, right_w)):
+            ramped = float(d.act[self._act[i]])
+            error = ramped - speed
+            ff = self._ff[i]
+            wanted = self._kd * error + ff
+            # Conditional integration (anti-windup): only once the ramp has reached the
+            # command (its lag is no steady error) and while the drive can deliver more.
+            sign = 1.0 if wanted >= 0 else -1.0
+            available = min(
+                self._tau_max, self._kmot / self._res * (self._vmax - sign * self._kmot * speed)
+            )
+            if abs(ramped - cmd[i]) < 1e-9 and abs(wanted) < available:
+                ff += SPEED_INTEGRAL_GAIN * error * self.control_dt
+                ff = min(max(ff, -self._tau_max), self._tau_max)
+            self._ff[i] = ff
+            ctrl[self._ctrl[i]] = cmd[i]
+            ctrl[self._ctrl[i] + 1] = ff
+
+    def _set_brakes(self, on: bool) -> None:
+        m, d = self.model, self.data
+        for eq, adr in zip(self._brakes, self._qadr, strict=True):
+            if on:
+                m.eq_data[eq, 0] = d.qpos[adr] - m.qpos0[adr]
+            d.eq_active[eq] = 1 if on else 0
+
+    def _tyre_loads(self) -> tuple[float, float]:
+        d = self.data
+        loads = [0.0, 0.0]
+        for i in range(d.ncon):
+            c = d.contact[i]
+            side = self._tyres.get(int(c.geom[0]), self._tyres.get(int(c.geom[1])))
+            if side is not None:
+                mujoco.mj_contactForce(self.model, d, i, self._force6)
+                loads[side] += float(self._force6[0])
+        return loads[0], loads[1]
