@@ -13,148 +13,15 @@ default and has its own parameter; the random ones draw from one seeded numpy Ge
 from __future__ import annotations
 
 import bisect
-import itertools
 import math
-from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from odometry.errors import ConfigError
 from odometry.geometry import ChairGeometry
 from odometry.samples import EncoderSample
+from wheelchair_sim.twin_errors import ENCODER_PRESETS, EncoderErrors
 
 __all__ = ["ENCODER_PRESETS", "EncoderErrors", "SimulatedEncoders", "window_speeds"]
-
-
-@dataclass(frozen=True, slots=True)
-class EncoderErrors:
-    """The encoders' error sources, each off by default, and the device's sampling.
-
-    Attributes:
-        sample_period_s: Device latch period [s] (not an error; kept here so one record
-            describes the device).
-        sample_jitter_s: Standard deviation of the latch instant [s]; clipped to a quarter
-            period so latches stay ordered.
-        clock_drift_ppm: Device clock rate error [ppm]; stamps are true time x (1 + drift).
-        dropped_frame_prob: Probability that a latched frame never reaches the host [-].
-        missed_count_prob: Probability that a count is lost [-] (per true count).
-        spurious_count_prob: Probability of a spurious +-1 glitch [-] (per true count).
-        backlash_rad: Belt backlash, the dead band between wheel and encoder shaft on
-            reversal, in wheel angle [rad].
-        tyre_stiffness_n_per_m: Radial tyre stiffness [N/m]; the loaded radius is
-            r - N / k. 0 means rigid (off).
-        speed_error_knots_rad_s: Wheel speeds [rad/s] at which the reading errors are given,
-            increasing; linear in between, constant beyond the ends. Empty means off.
-        left_speed_error: Left relative reading error at each knot [-] (0.03 reads 3% high).
-        right_speed_error: Right relative reading error at each knot [-].
-    """
-
-    sample_period_s: float = 0.01
-    sample_jitter_s: float = 0.0
-    clock_drift_ppm: float = 0.0
-    dropped_frame_prob: float = 0.0
-    missed_count_prob: float = 0.0
-    spurious_count_prob: float = 0.0
-    backlash_rad: float = 0.0
-    tyre_stiffness_n_per_m: float = 0.0
-    speed_error_knots_rad_s: tuple[float, ...] = field(default_factory=tuple)
-    left_speed_error: tuple[float, ...] = field(default_factory=tuple)
-    right_speed_error: tuple[float, ...] = field(default_factory=tuple)
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            values = value if isinstance(value, tuple) else (value,)
-            for v in values:
-                if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                    raise ConfigError(
-                        f"encoder_errors.{f.name} must be finite numbers, got {value!r}"
-                    )
-        if not 1e-4 <= self.sample_period_s <= 1.0:
-            raise ConfigError(
-                "encoder_errors.sample_period_s must be within [1e-4, 1] s, "
-                f"got {self.sample_period_s!r}"
-            )
-        for name in ("sample_jitter_s", "backlash_rad", "tyre_stiffness_n_per_m"):
-            if getattr(self, name) < 0:
-                raise ConfigError(
-                    f"encoder_errors.{name} must not be negative, got {getattr(self, name)!r}"
-                )
-        for name in ("dropped_frame_prob", "missed_count_prob", "spurious_count_prob"):
-            if not 0.0 <= getattr(self, name) < 1.0:
-                raise ConfigError(
-                    f"encoder_errors.{name} must be within [0, 1), got {getattr(self, name)!r}"
-                )
-        if abs(self.clock_drift_ppm) > 1e4:
-            raise ConfigError(
-                f"encoder_errors.clock_drift_ppm must be within +-1e4, got {self.clock_drift_ppm!r}"
-            )
-        knots = self.speed_error_knots_rad_s
-        if any(b <= a for a, b in itertools.pairwise(knots)) or any(k < 0 for k in knots):
-            raise ConfigError(
-                "encoder_errors.speed_error_knots_rad_s must be non-negative and increasing"
-            )
-        for name in ("left_speed_error", "right_speed_error"):
-            if len(getattr(self, name)) != len(knots):
-                raise ConfigError(
-                    f"encoder_errors.{name} needs one value per knot ({len(knots)}), "
-                    f"got {len(getattr(self, name))}"
-                )
-            if any(e <= -1.0 for e in getattr(self, name)):
-                raise ConfigError(f"encoder_errors.{name} must be above -1 (a reading of zero)")
-
-
-def _rpm(rpm: float) -> float:
-    return rpm * 2.0 * math.pi / 60.0
-
-
-_REALISTIC = EncoderErrors(
-    sample_jitter_s=50e-6,
-    clock_drift_ppm=20.0,
-    dropped_frame_prob=1e-3,
-    missed_count_prob=1e-5,
-    spurious_count_prob=1e-5,
-    # 0.1 mm of belt slack at the 100-tooth wheel pulley (pitch radius 100 x 2 mm / 2 pi).
-    backlash_rad=0.1e-3 / (100 * 2e-3 / (2 * math.pi)),
-    # A solid tyre deflecting 2 mm under a 400 N wheel load.
-    tyre_stiffness_n_per_m=2e5,
-    speed_error_knots_rad_s=(_rpm(40.0), _rpm(60.0)),
-    left_speed_error=(0.0, 0.02),
-    right_speed_error=(0.0, 0.02),
-)
-
-# Table I: the encoders read 3-4% high above 50 rpm. Plateaus fitted by hand to its rows
-# (right 2.9%, left 3.6%), onset between the 33 and 53 rpm rows. Table II's right/left
-# differences (0 ... +0.10 rad/s at 0.15 ... 1.76 rad/s) vary in sign from row to row; the
-# paper names no mechanism, so they enter as knots of the reading error at those speeds,
-# split evenly between the wheels (README, "paper-chair preset").
-_TABLE2_SPEED = (0.15, 0.65, 1.335, 1.545, 1.645, 1.76)
-_TABLE2_DIFF = (0.0, 0.02, -0.01, -0.05, -0.03, 0.10)
-_PAPER_KNOTS = (*_TABLE2_SPEED, 1.9, _rpm(35.0), _rpm(50.0))
-_PAPER_RIGHT = (
-    *(d / (2 * w) for d, w in zip(_TABLE2_DIFF, _TABLE2_SPEED, strict=True)),
-    0,
-    0,
-    0.029,
-)
-_PAPER_LEFT = (
-    *(-d / (2 * w) for d, w in zip(_TABLE2_DIFF, _TABLE2_SPEED, strict=True)),
-    0,
-    0,
-    0.036,
-)
-
-#: Named encoder error sets: ``ideal`` (all off), ``realistic``, ``paper-chair``.
-ENCODER_PRESETS: dict[str, EncoderErrors] = {
-    "ideal": EncoderErrors(),
-    "realistic": _REALISTIC,
-    "paper-chair": replace(
-        _REALISTIC,
-        speed_error_knots_rad_s=_PAPER_KNOTS,
-        left_speed_error=_PAPER_LEFT,
-        right_speed_error=_PAPER_RIGHT,
-    ),
-}
 
 
 def _interp(knots: tuple[float, ...], values: tuple[float, ...], x: float) -> float:

@@ -55,7 +55,7 @@ class ChairVariant:
     Attributes:
         occupant_mass_kg: Occupant mass [kg]; 0 for an empty chair.
         occupant_com_m: Occupant centre of mass in the chassis frame [m], (x forward, y left,
-            z up) from the drive-axle centre; the default sits 0.1 m ahead of the axle.
+            z up) from the drive-axle centre; the default sits 0.15 m ahead of the axle.
         left_wheel_diameter_m: True left drive-wheel diameter [m] (drift source).
         right_wheel_diameter_m: True right drive-wheel diameter [m].
         nominal_wheel_diameter_m: Diameter the odometry and controller assume [m].
@@ -71,12 +71,12 @@ class ChairVariant:
     """
 
     occupant_mass_kg: float = 80.0
-    occupant_com_m: tuple[float, float, float] = (0.1, 0.0, 0.45)
+    occupant_com_m: tuple[float, float, float] = (0.15, 0.0, 0.45)
     left_wheel_diameter_m: float = 2 * WHEEL_RADIUS_M
     right_wheel_diameter_m: float = 2 * WHEEL_RADIUS_M
     nominal_wheel_diameter_m: float = 2 * WHEEL_RADIUS_M
     wheel_separation_m: float = WHEEL_SEPARATION_M
-    tyre_width_m: float = 0.01
+    tyre_width_m: float = 0.02
     floor_friction: float = 0.8
     patches: tuple[FloorPatch, ...] = field(default_factory=tuple)
     slope_rad: float = 0.0
@@ -169,6 +169,8 @@ def build_spec(variant: ChairVariant | None = None) -> mujoco.MjSpec:
         # to the world, the wheels spin in the air and the casters hang.
         spec.delete(spec.joint("root"))
         spec.body("chassis").pos = [0.0, 0.0, _axle_height(variant) + STAND_LIFT_M]
+        key = spec.key("home")
+        key.qpos = list(key.qpos)[7:]
     _apply_rolling_resistance(spec, variant)
     return spec
 

@@ -18,7 +18,8 @@
           <geom type="ellipsoid" size="0.075 0.015 0.075" mass="0.4" rgba="0.15 0.15 0.15 1"/>
         </default>
         <default class="anti_tip">
-          <geom type="sphere" size="0.03" mass="0.1"/>
+          <!-- Anti-tip rollers: priority over the floor, low friction, so they roll along. -->
+          <geom type="sphere" size="0.03" mass="0.1" priority="2" friction="0.05 0.005 0.0001"/>
         </default>
       </default>
       <default class="drive">
@@ -39,7 +40,7 @@
     <body name="chassis" pos="0 0 0.15" childclass="wheelchair">
       <freejoint name="root"/>
       <site name="base_link" pos="0 0 -0.15" size="0.01"/>
-      <geom name="frame" type="box" pos="0.1 0 0.3" size="0.25 0.22 0.04" mass="39.2"/>
+      <geom name="frame" type="box" pos="0.15 0 0.3" size="0.25 0.22 0.04" mass="39.2"/>
       <geom name="backrest" type="box" pos="-0.12 0 0.6" size="0.03 0.2 0.25" mass="0"
         rgba="0.15 0.15 0.2 1"/>
       <geom name="battery" type="box" pos="0 0 0.06" size="0.15 0.12 0.08" mass="12"

@@ -1,0 +1,154 @@
+"""The encoders' error sources as one validated record, and the named presets.
+
+``paper-chair`` is derived here from the paper's Tables I and II (``odometry.paper_data``), so
+the derivation is code, not a copied number; the model README explains it.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
+
+from odometry.errors import ConfigError
+from odometry.paper_data import table1_tachometer_rpm, table2_wheel_speed_rad_s
+
+__all__ = ["ENCODER_PRESETS", "EncoderErrors"]
+
+
+@dataclass(frozen=True, slots=True)
+class EncoderErrors:
+    """The encoders' error sources, each off by default, and the device's sampling.
+
+    Attributes:
+        sample_period_s: Device latch period [s] (not an error; kept here so one record
+            describes the device).
+        sample_jitter_s: Standard deviation of the latch instant [s]; clipped to a quarter
+            period so latches stay ordered.
+        clock_drift_ppm: Device clock rate error [ppm]; stamps are true time x (1 + drift).
+        dropped_frame_prob: Probability that a latched frame never reaches the host [-].
+        missed_count_prob: Probability that a count is lost [-] (per true count).
+        spurious_count_prob: Probability of a spurious +-1 glitch [-] (per true count).
+        backlash_rad: Belt backlash, the dead band between wheel and encoder shaft on
+            reversal, in wheel angle [rad].
+        tyre_stiffness_n_per_m: Radial tyre stiffness [N/m]; the loaded radius is
+            r - N / k. 0 means rigid (off).
+        speed_error_knots_rad_s: Wheel speeds [rad/s] at which the reading errors are given,
+            increasing; linear in between, constant beyond the ends. Empty means off.
+        left_speed_error: Left relative reading error at each knot [-] (0.03 reads 3% high).
+        right_speed_error: Right relative reading error at each knot [-].
+    """
+
+    sample_period_s: float = 0.01
+    sample_jitter_s: float = 0.0
+    clock_drift_ppm: float = 0.0
+    dropped_frame_prob: float = 0.0
+    missed_count_prob: float = 0.0
+    spurious_count_prob: float = 0.0
+    backlash_rad: float = 0.0
+    tyre_stiffness_n_per_m: float = 0.0
+    speed_error_knots_rad_s: tuple[float, ...] = field(default_factory=tuple)
+    left_speed_error: tuple[float, ...] = field(default_factory=tuple)
+    right_speed_error: tuple[float, ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            values = value if isinstance(value, tuple) else (value,)
+            for v in values:
+                if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                    raise ConfigError(
+                        f"encoder_errors.{f.name} must be finite numbers, got {value!r}"
+                    )
+        if not 1e-4 <= self.sample_period_s <= 1.0:
+            raise ConfigError(
+                "encoder_errors.sample_period_s must be within [1e-4, 1] s, "
+                f"got {self.sample_period_s!r}"
+            )
+        for name in ("sample_jitter_s", "backlash_rad", "tyre_stiffness_n_per_m"):
+            if getattr(self, name) < 0:
+                raise ConfigError(
+                    f"encoder_errors.{name} must not be negative, got {getattr(self, name)!r}"
+                )
+        for name in ("dropped_frame_prob", "missed_count_prob", "spurious_count_prob"):
+            if not 0.0 <= getattr(self, name) < 1.0:
+                raise ConfigError(
+                    f"encoder_errors.{name} must be within [0, 1), got {getattr(self, name)!r}"
+                )
+        if abs(self.clock_drift_ppm) > 1e4:
+            raise ConfigError(
+                f"encoder_errors.clock_drift_ppm must be within +-1e4, got {self.clock_drift_ppm!r}"
+            )
+        knots = self.speed_error_knots_rad_s
+        if any(b <= a for a, b in itertools.pairwise(knots)) or any(k < 0 for k in knots):
+            raise ConfigError(
+                "encoder_errors.speed_error_knots_rad_s must be non-negative and increasing"
+            )
+        for name in ("left_speed_error", "right_speed_error"):
+            if len(getattr(self, name)) != len(knots):
+                raise ConfigError(
+                    f"encoder_errors.{name} needs one value per knot ({len(knots)}), "
+                    f"got {len(getattr(self, name))}"
+                )
+            if any(e <= -1.0 for e in getattr(self, name)):
+                raise ConfigError(f"encoder_errors.{name} must be above -1 (a reading of zero)")
+
+
+def _rad_s(rpm: float) -> float:
+    return rpm * 2.0 * math.pi / 60.0
+
+
+#: Table I's encoders read correctly at 33 rpm and high from 53 rpm on ("above 50 rpm").
+_ONSET_RPM = (35.0, 50.0)
+
+_REALISTIC = EncoderErrors(
+    sample_jitter_s=50e-6,
+    clock_drift_ppm=20.0,
+    dropped_frame_prob=1e-3,
+    missed_count_prob=1e-5,
+    spurious_count_prob=1e-5,
+    # 0.1 mm of belt slack at the 100-tooth, 2 mm pitch wheel pulley (pitch radius 31.8 mm).
+    backlash_rad=0.1e-3 / (100 * 2e-3 / (2 * math.pi)),
+    # A solid tyre deflecting 2 mm under a 400 N wheel load.
+    tyre_stiffness_n_per_m=2e5,
+    speed_error_knots_rad_s=(_rad_s(40.0), _rad_s(60.0)),
+    left_speed_error=(0.0, 0.02),
+    right_speed_error=(0.0, 0.02),
+)
+
+
+def _paper_chair() -> EncoderErrors:
+    """Realistic sources plus the reading errors of the paper's chair.
+
+    Above the onset each wheel reads high by one factor, the least-squares gain through the
+    origin of Table I's rows above 50 rpm (right 2.9%, left 3.6%). Below 1.9 rad/s, Table II's
+    right-minus-left differences (their sign changes from row to row; the paper names no
+    mechanism) enter as knots at each row's mean speed, split evenly between the wheels.
+    """
+    table = table1_tachometer_rpm()
+    high = table.tachometer_rpm > 50.0
+    tach = table.tachometer_rpm[high]
+
+    def plateau(encoder_rpm: np.ndarray) -> float:
+        return float(encoder_rpm[high] @ tach / (tach @ tach)) - 1.0
+
+    right, left = table2_wheel_speed_rad_s()
+    speed = (right + left) / 2.0
+    half_diff = (right - left) / 2.0 / speed
+    knots = (*speed.tolist(), 1.9, _rad_s(_ONSET_RPM[0]), _rad_s(_ONSET_RPM[1]))
+    return replace(
+        _REALISTIC,
+        speed_error_knots_rad_s=knots,
+        right_speed_error=(*half_diff.tolist(), 0.0, 0.0, plateau(table.right_encoder_rpm)),
+        left_speed_error=(*(-half_diff).tolist(), 0.0, 0.0, plateau(table.left_encoder_rpm)),
+    )
+
+
+#: Named encoder error sets: ``ideal`` (all off), ``realistic``, ``paper-chair``.
+ENCODER_PRESETS: dict[str, EncoderErrors] = {
+    "ideal": EncoderErrors(),
+    "realistic": _REALISTIC,
+    "paper-chair": _paper_chair(),
+}
