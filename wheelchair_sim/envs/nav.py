@@ -1,0 +1,352 @@
+"""``WheelchairNav-v0``: drive the chair to goals or round the square, seeing only its odometry."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from odometry.errors import ConfigError
+from odometry.estimator import OdometryEstimator
+from wheelchair_sim.envs.observation import REWARD_TERMS, make_info, observation_space, observe
+from wheelchair_sim.envs.options import (
+    SIM_OPTION_KEYS,
+    SimOptions,
+    check_pair,
+    check_point,
+    check_positive,
+    resolve,
+)
+from wheelchair_sim.envs.route import RewardWeights, RouteProgress, square_waypoints
+from wheelchair_sim.twin import ChairTwin
+
+TASKS = ("goal", "square")
+#: Default time limit of each task [s].
+DEFAULT_TIME_LIMIT_S = {"goal": 30.0, "square": 90.0}
+
+
+class WheelchairNavEnv(gym.Env):
+    r"""Drive the paper's wheelchair with a joystick, seeing only what its odometry sees.
+
+    ## Description
+    The MuJoCo twin of the paper's electric wheelchair (62 kg, 0.30 m drive wheels, two
+    24 V hub motors) drives on a floor. The agent holds the joystick; the chair's controller
+    turns it into wheel speeds within its limits, and simulated encoders feed the project's
+    odometry core. The agent observes only that odometry estimate (as the real chair's
+    computer would), never the ground truth, while the task is judged on the true pose: how
+    odometry drift hurts a policy is what this environment measures. `info` carries the true
+    pose and the odometry error for that purpose.
+
+    Two tasks: `"goal"` (reach one goal point) and `"square"` (the paper's 6 x 6 m square,
+    counter-clockwise: corners (6, 0), (6, 6), (0, 6), back to (0, 0), each a waypoint).
+
+    ## Action Space
+    `Box(-1, 1, (2,), float32)`, a normalised joystick; values outside are clipped.
+
+    | Num | Action   | Min | Max | Maps to                                                   |
+    |-----|----------|-----|-----|-----------------------------------------------------------|
+    | 0   | forward  | -1  | 1   | v = a0 x 1.2 m/s forward, a0 x 0.6 m/s reverse [m/s]      |
+    | 1   | turn     | -1  | 1   | omega = a1 x pi/2 rad/s, counter-clockwise positive       |
+
+    The figures are the defaults of `wheelchair_sim.twin.ChairLimits` (the chair's controller:
+    it also ramps wheel speeds at 1 m/s^2 and scales both wheels down together beyond the
+    motors' no-load speed).
+
+    ## Observation Space
+    `Box(-B, B, (10,), float32)`: the odometry estimate and the goal in the odometry frame
+    (`odom`, fixed at the start pose; x forward, y left, REP-103/105).
+
+    | Num | Observation                                         | Min  | Max | Unit   |
+    |-----|-----------------------------------------------------|------|-----|--------|
+    | 0   | odometry x                                          | -P   | P   | m      |
+    | 1   | odometry y                                          | -P   | P   | m      |
+    | 2   | cos(odometry heading)                               | -1   | 1   | -      |
+    | 3   | sin(odometry heading)                               | -1   | 1   | -      |
+    | 4   | odometry forward speed                              | -4   | 4   | m/s    |
+    | 5   | odometry yaw rate                                   | -30  | 30  | rad/s  |
+    | 6   | active goal x in `odom`                             | -P   | P   | m      |
+    | 7   | active goal y in `odom`                             | -P   | P   | m      |
+    | 8   | active goal ahead of the chair, as odometry sees it | -P   | P   | m      |
+    | 9   | active goal left of the chair, as odometry sees it  | -P   | P   | m      |
+
+    P = 2 x (farthest waypoint) + 2 x 4 m/s x time limit + 1 m, which no estimate reaches in
+    an episode; values are clipped to the bounds all the same. With the `"paper"` odometry
+    profile the estimate advances once a second, as on the paper's chair.
+
+    ## Rewards
+    Computed every step from the true pose, with the weights of `reward_weights`
+    (`RewardWeights`, defaults in brackets):
+
+    - *progress* [1 /m]: metres of approach to the active waypoint in this step;
+    - *path* [0.5 /(m s)]: minus the distance from the straight segment leading to the active
+      waypoint [m], times the step duration [s];
+    - *effort* [0.05 /s]: minus the squared joystick deflection (a0^2 + a1^2), times the step
+      duration [s];
+    - *waypoint* [1]: a bonus for each waypoint reached (within `goal_radius_m` of the truth);
+    - *tip* [10]: minus this once, when the chair tips over.
+
+    `info` holds each weighted term (`reward_progress`, `reward_path`, `reward_effort`,
+    `reward_waypoint`, `reward_tip`; all 0 after `reset`); the reward is their sum.
+
+    ## Starting State
+    The chair stands at rest at the world origin facing +x, brakes on; the odometry frame is
+    that start pose, so `odom` and the world coincide at the start. For `"goal"`, the goal is
+    `goal` if given, else drawn with `np_random`: distance uniform in `goal_distance_m`,
+    bearing uniform in [-pi, pi). Encoders with random error sources are reseeded from
+    `np_random` at every reset.
+
+    ## Episode End
+    ### Termination
+    The true pose comes within `goal_radius_m` of the last waypoint, or the chair tips over
+    (chassis more than 30 degrees from upright).
+
+    ### Truncation
+    Simulated time reaches `time_limit_s` (30 s for `"goal"`, 90 s for `"square"`).
+
+    ## Arguments
+    `gymnasium.make("wheelchair_sim:WheelchairNav-v0", **kwargs)`; `reset(options=...)`
+    accepts `goal`, `variant`, `floor`, `occupant_mass_kg`, `encoder_errors` and
+    `odometry_profile` for that episode; the seed is `reset(seed=...)`.
+
+    | Parameter          | Default     | Description                                              |
+    |--------------------|-------------|----------------------------------------------------------|
+    | `render_mode`      | None        | `"rgb_array"`: frames (OpenGL; `MUJOCO_GL=egl` headless) |
+    | `task`             | `"goal"`    | `"goal"` or `"square"`                                   |
+    | `goal`             | None        | fixed goal (x, y) [m] in `odom`; None draws one          |
+    | `goal_distance_m`  | (2.0, 5.0)  | range of drawn goal distances [m]                        |
+    | `square_side_m`    | 6.0         | side of the square [m]                                   |
+    | `goal_radius_m`    | 0.3         | a waypoint is reached this close [m]                     |
+    | `time_limit_s`     | None        | episode time limit [s]; None for the task's default      |
+    | `action_dt`        | 0.1         | duration of one step [s], whole control periods          |
+    | `control_dt`       | 0.02        | the chair controller's period [s]                        |
+    | `variant`          | None        | `ChairVariant` or dict of its fields; None: nominal chair |
+    | `floor`            | None        | `"default"` (0.8), `"vinyl"` (0.5), `"ice"` (0.08), or mu |
+    | `occupant_mass_kg` | None        | occupant [kg]; None keeps the variant's (80 kg)          |
+    | `encoder_errors`   | `"ideal"`   | `"ideal"`, `"realistic"`, `"paper-chair"`, EncoderErrors |
+    | `odometry_profile` | `"default"` | `"default"`, `"paper"`, a profile TOML path, a Profile   |
+    | `reward_weights`   | None        | `RewardWeights`; None for the defaults above             |
+    | `render_width`     | 480         | frame width [px]                                         |
+    | `render_height`    | 360         | frame height [px]                                        |
+
+    ## Version History
+    * v0: Initial version.
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        *,
+        task: str = "goal",
+        goal: tuple[float, float] | None = None,
+        goal_distance_m: tuple[float, float] = (2.0, 5.0),
+        square_side_m: float = 6.0,
+        goal_radius_m: float = 0.3,
+        time_limit_s: float | None = None,
+        action_dt: float = 0.1,
+        control_dt: float = 0.02,
+        variant: Any = None,
+        floor: str | float | None = None,
+        occupant_mass_kg: float | None = None,
+        encoder_errors: Any = "ideal",
+        odometry_profile: Any = "default",
+        reward_weights: RewardWeights | None = None,
+        render_width: int = 480,
+        render_height: int = 360,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        if task not in TASKS:
+            raise ConfigError(f"task must be one of {', '.join(TASKS)}, got {task!r}")
+        self.render_mode = render_mode
+        self.task = task
+        self._goal = None if goal is None else check_point("goal", goal)
+        lo, hi = check_pair("goal_distance_m", goal_distance_m)
+        if not 0 <= lo <= hi:
+            raise ConfigError(f"goal_distance_m must be 0 <= low <= high, got {goal_distance_m!r}")
+        self._goal_distance = (lo, hi)
+        self._square_side = check_positive("square_side_m", square_side_m)
+        self.goal_radius_m = check_positive("goal_radius_m", goal_radius_m)
+        limit = DEFAULT_TIME_LIMIT_S[task] if time_limit_s is None else time_limit_s
+        self.time_limit_s = check_positive("time_limit_s", limit)
+        self._control_dt = check_positive("control_dt", control_dt)
+        periods = check_positive("action_dt", action_dt) / self._control_dt
+        if abs(periods - round(periods)) > 1e-6 or round(periods) < 1:
+            raise ConfigError(
+                f"action_dt must be a whole number of control periods ({control_dt} s), "
+                f"got {action_dt!r}"
+            )
+        self._periods = round(periods)
+        self.dt = self._periods * self._control_dt
+        self._max_steps = math.ceil(self.time_limit_s / self.dt - 1e-9)
+        self.weights = reward_weights or RewardWeights()
+        self._sim_defaults = {
+            "variant": variant,
+            "floor": floor,
+            "occupant_mass_kg": occupant_mass_kg,
+            "encoder_errors": encoder_errors,
+            "odometry_profile": odometry_profile,
+        }
+        self._defaults = resolve(self._sim_defaults, {})
+        self._render_size = (int(render_width), int(render_height))
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.dt}
+
+        reach = max(self._goal_distance[1], self._square_side * math.sqrt(2.0))
+        if self._goal is not None:
+            reach = max(reach, float(np.hypot(*self._goal)))
+        self.observation_space = observation_space(reach, self.time_limit_s)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+
+        self._sim: SimOptions | None = None
+        self._twin: ChairTwin | None = None
+        self._odom: OdometryEstimator | None = None
+        self._route: RouteProgress | None = None
+        self._renderer: Any = None
+        self._steps = 0
+        self._tipped = False
+        self._terms = dict.fromkeys(REWARD_TERMS, 0.0)
+
+    # -- Gymnasium API ---------------------------------------------------------------------------
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode; see the class docstring's Starting State and Arguments."""
+        super().reset(seed=seed)
+        options = dict(options or {})
+        goal = options.pop("goal", None)
+        unknown = sorted(set(options) - set(SIM_OPTION_KEYS))
+        if unknown:
+            raise ConfigError(
+                f"reset options: unknown key(s) {', '.join(unknown)} "
+                f"(known: goal, {', '.join(SIM_OPTION_KEYS)})"
+            )
+        sim = resolve(self._sim_defaults, options) if options else self._defaults
+        encoder_seed = int(self.np_random.integers(2**31 - 1))
+        self._prepare_twin(sim, encoder_seed)
+        self._route = RouteProgress(self._waypoints(goal), self.goal_radius_m)
+        self._twin.reset(0.0, 0.0, 0.0)
+        self._odom = OdometryEstimator(
+            sim.profile, sim.profile.geometry or self._twin.nominal_geometry
+        )
+        self._steps = 0
+        self._tipped = False
+        self._terms = dict.fromkeys(REWARD_TERMS, 0.0)
+        return self._observation(), self._info()
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Hold the joystick for ``action_dt`` seconds; returns Gymnasium's 5-tuple."""
+        if self._twin is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        a = np.clip(np.asarray(action, dtype=np.float64).reshape(2), -1.0, 1.0)
+        lim = self._twin.limits
+        forward = a[0] * (lim.max_forward_m_s if a[0] >= 0 else lim.max_reverse_m_s)
+        self._twin.command_twist(forward, a[1] * lim.max_yaw_rate_rad_s)
+        odom = self._odom
+        for _ in range(self._periods):
+            for sample in self._twin.step():
+                odom.update(sample)
+        self._steps += 1
+
+        truth = self._twin.truth()
+        position = np.array([truth.x, truth.y])
+        progress, reached = self._route.advance(position)
+        self._tipped = bool(self._twin.tipped)
+        w = self.weights
+        self._terms = {
+            "reward_progress": w.progress * progress,
+            "reward_path": -w.path * self._route.cross_track(position) * self.dt,
+            "reward_effort": -w.effort * float(a @ a) * self.dt,
+            "reward_waypoint": w.waypoint * reached,
+            "reward_tip": -w.tip if self._tipped else 0.0,
+        }
+        reward = sum(self._terms.values())
+        terminated = self._route.done or self._tipped
+        truncated = not terminated and self._steps >= self._max_steps
+        return self._observation(), float(reward), bool(terminated), bool(truncated), self._info()
+
+    def render(self) -> np.ndarray | None:
+        """An ``(H, W, 3)`` uint8 frame in ``rgb_array`` mode, else None."""
+        if self.render_mode != "rgb_array" or self._twin is None:
+            return None
+        if self._renderer is None:
+            from wheelchair_sim.envs.render import FrameRenderer
+
+            self._renderer = FrameRenderer(self._twin.model, *self._render_size)
+        truth, pose = self._twin.truth(), self._odom.pose
+        return self._renderer.render(
+            self._twin.data,
+            (truth.x, truth.y, truth.heading),
+            self._route.active,
+            self._route.waypoints,
+            (pose.x, pose.y),
+        )
+
+    def close(self) -> None:
+        """Free the renderer's GL context (the twin needs no closing)."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # -- internals -------------------------------------------------------------------------------
+
+    @property
+    def twin(self) -> ChairTwin | None:
+        """The chair twin of the current episode (for tests and wrappers; not for policies)."""
+        return self._twin
+
+    @property
+    def estimator(self) -> OdometryEstimator | None:
+        """The odometry estimator of the current episode."""
+        return self._odom
+
+    @property
+    def waypoints(self) -> np.ndarray:
+        """The current episode's waypoints [m] in ``odom``, ``(N, 2)``."""
+        return self._route.waypoints.copy()
+
+    def _prepare_twin(self, sim: SimOptions, encoder_seed: int) -> None:
+        """Reuse the twin unless the chair or encoders change, or their seed matters.
+
+        Building a twin compiles the MuJoCo model (about 80 ms); a reset costs 2 ms.
+        """
+        same = (
+            self._sim is not None
+            and sim.variant == self._sim.variant
+            and sim.encoder_errors == self._sim.encoder_errors
+        )
+        if not same or sim.stochastic:
+            self._twin = ChairTwin(
+                sim.variant,
+                encoder_errors=sim.encoder_errors,
+                control_dt=self._control_dt,
+                seed=encoder_seed,
+            )
+            self.close()
+        self._sim = sim
+
+    def _waypoints(self, goal: Any) -> np.ndarray:
+        if self.task == "square":
+            if goal is not None:
+                raise ConfigError("reset option 'goal' applies to task 'goal', not 'square'")
+            return square_waypoints(self._square_side)
+        if goal is not None:
+            return check_point("goal", goal)[None, :]
+        if self._goal is not None:
+            return self._goal[None, :]
+        distance = self.np_random.uniform(*self._goal_distance)
+        bearing = self.np_random.uniform(-math.pi, math.pi)
+        return np.array([[distance * math.cos(bearing), distance * math.sin(bearing)]])
+
+    def _observation(self) -> np.ndarray:
+        return observe(
+            self._odom.pose, self._odom.twist, self._route.active, self.observation_space
+        )
+
+    def _info(self) -> dict[str, Any]:
+        return make_info(
+            self._twin.truth(), self._odom.pose, self._route, self._tipped, self._terms
+        )

@@ -1,0 +1,179 @@
+"""The environment's scenario-style options: chair variant, floor, occupant, encoders, odometry.
+
+Each option can be given to the constructor (the default for every episode) or in
+``reset(options=...)`` (this episode only). Bad values raise
+:class:`~odometry.errors.ConfigError` naming the option.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from odometry.errors import ConfigError
+from odometry.profile import Profile, load_profile
+from wheelchair_sim.encoders import ENCODER_PRESETS, EncoderErrors
+from wheelchair_sim.model import ChairVariant
+
+#: Named floors and their sliding friction [-]: the model's default floor, the vinyl of
+#: ``scenarios/user-path-office.toml`` and ice (the value that made the chair slip in FACTS.md).
+FLOORS: dict[str, float] = {"default": 0.8, "vinyl": 0.5, "ice": 0.08}
+
+#: Keys ``reset(options=...)`` accepts besides ``goal``.
+SIM_OPTION_KEYS = ("variant", "floor", "occupant_mass_kg", "encoder_errors", "odometry_profile")
+
+
+@dataclass(frozen=True, slots=True)
+class SimOptions:
+    """What one episode simulates, resolved and validated.
+
+    Attributes:
+        variant: The chair and its floor.
+        encoder_errors: The simulated encoders' error sources.
+        profile: The odometry pipeline the observation comes from.
+    """
+
+    variant: ChairVariant
+    encoder_errors: EncoderErrors
+    profile: Profile
+
+    @property
+    def stochastic(self) -> bool:
+        """True when the encoders draw random numbers (their seed matters)."""
+        e = self.encoder_errors
+        return any(
+            v > 0
+            for v in (
+                e.sample_jitter_s,
+                e.dropped_frame_prob,
+                e.missed_count_prob,
+                e.spurious_count_prob,
+            )
+        )
+
+
+def resolve_variant(variant: Any, floor: Any, occupant_mass_kg: Any) -> ChairVariant:
+    """The chair variant, with the ``floor`` and ``occupant_mass_kg`` shortcuts applied.
+
+    Args:
+        variant: A :class:`ChairVariant`, a dict of its fields, or None for the nominal chair.
+        floor: A key of :data:`FLOORS`, a friction coefficient [-], or None to keep the
+            variant's floor.
+        occupant_mass_kg: Occupant mass [kg], or None to keep the variant's.
+
+    Returns:
+        The validated variant.
+    """
+    if variant is None:
+        base = ChairVariant()
+    elif isinstance(variant, ChairVariant):
+        base = variant
+    elif isinstance(variant, dict):
+        known = {f.name for f in dataclasses.fields(ChairVariant)}
+        unknown = sorted(set(variant) - known)
+        if unknown:
+            raise ConfigError(
+                f"option 'variant': unknown field(s) {', '.join(unknown)} "
+                f"(ChairVariant has {', '.join(sorted(known))})"
+            )
+        base = ChairVariant(**variant)
+    else:
+        raise ConfigError(
+            f"option 'variant' must be a ChairVariant, a dict of its fields or None, "
+            f"got {variant!r}"
+        )
+    changes: dict[str, float] = {}
+    if floor is not None:
+        changes["floor_friction"] = _floor_friction(floor)
+    if occupant_mass_kg is not None:
+        if isinstance(occupant_mass_kg, bool) or not isinstance(occupant_mass_kg, int | float):
+            raise ConfigError(
+                f"option 'occupant_mass_kg' must be a number [kg], got {occupant_mass_kg!r}"
+            )
+        changes["occupant_mass_kg"] = float(occupant_mass_kg)
+    return dataclasses.replace(base, **changes) if changes else base
+
+
+def _floor_friction(floor: Any) -> float:
+    if isinstance(floor, str):
+        if floor not in FLOORS:
+            raise ConfigError(
+                f"option 'floor': unknown floor {floor!r} (known: {', '.join(FLOORS)}, "
+                "or a friction coefficient)"
+            )
+        return FLOORS[floor]
+    if isinstance(floor, bool) or not isinstance(floor, int | float):
+        raise ConfigError(f"option 'floor' must be a floor name or a number, got {floor!r}")
+    return float(floor)
+
+
+def resolve_encoder_errors(value: Any) -> EncoderErrors:
+    """Encoder error sources from a preset name (see ``ENCODER_PRESETS``) or an instance."""
+    if isinstance(value, EncoderErrors):
+        return value
+    if isinstance(value, str) and value in ENCODER_PRESETS:
+        return ENCODER_PRESETS[value]
+    raise ConfigError(
+        f"option 'encoder_errors' must be one of {', '.join(ENCODER_PRESETS)} or an "
+        f"EncoderErrors, got {value!r}"
+    )
+
+
+def resolve_profile(value: Any) -> Profile:
+    """The odometry profile from a name (``"paper"``, ``"default"``), a TOML path or a Profile."""
+    if isinstance(value, Profile):
+        return value
+    if isinstance(value, str | Path):
+        return load_profile(value)
+    raise ConfigError(
+        f"option 'odometry_profile' must be 'paper', 'default', a profile TOML path or a "
+        f"Profile, got {value!r}"
+    )
+
+
+def resolve(defaults: dict[str, Any], overrides: dict[str, Any]) -> SimOptions:
+    """Resolve the constructor's options with one episode's overrides on top.
+
+    Args:
+        defaults: Values of every key of :data:`SIM_OPTION_KEYS` given to the constructor.
+        overrides: Keys of :data:`SIM_OPTION_KEYS` from ``reset(options=...)``.
+
+    Returns:
+        The resolved options.
+    """
+    merged = {**defaults, **overrides}
+    return SimOptions(
+        variant=resolve_variant(merged["variant"], merged["floor"], merged["occupant_mass_kg"]),
+        encoder_errors=resolve_encoder_errors(merged["encoder_errors"]),
+        profile=resolve_profile(merged["odometry_profile"]),
+    )
+
+
+def check_pair(name: str, value: Any) -> tuple[float, float]:
+    """Two finite numbers, or a ConfigError naming ``name``."""
+    try:
+        a, b = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name} must be two numbers, got {value!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise ConfigError(f"{name} must be finite, got {value!r}")
+    return a, b
+
+
+def check_point(name: str, value: Any) -> np.ndarray:
+    """A point (x, y) [m] as a float64 array, or a ConfigError naming ``name``."""
+    return np.array(check_pair(name, value))
+
+
+def check_positive(name: str, value: Any) -> float:
+    """A positive finite number, or a ConfigError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(f"{name} must be a number, got {value!r}")
+    if not math.isfinite(value) or value <= 0:
+        raise ConfigError(f"{name} must be positive and finite, got {value!r}")
+    return float(value)
