@@ -205,6 +205,11 @@ class SerialSource:
         """True while the port is open."""
         return self._ser is not None
 
+    @property
+    def pending(self) -> int:
+        """Samples decoded and not yet taken."""
+        return len(self._queue)
+
     def get(self, timeout: float | None = None) -> EncoderSample | None:
         """The next sample, waiting up to ``timeout`` [s]; None if none came or it stopped."""
         with self._cond:

@@ -1,0 +1,179 @@
+/*
+ * ESP-IDF (v5.x) layer of the wheelchair encoder bridge: the only file with ESP headers.
+ *
+ * - PCNT: one unit per wheel, x4 quadrature decoding (both edges of both phases), glitch
+ *   filter, counting free-running: accum_count with watch points at +-WC_PCNT_LIMIT makes the
+ *   driver extend the 16-bit hardware counter; it is never cleared after start.
+ * - A gptimer alarm at CONFIG_WC_SAMPLE_RATE_HZ wakes the sampler task, which latches the
+ *   clock and both counters back to back and queues the frames without ever waiting.
+ * - A lower-priority task drains the queue into the UART; if the link is slower than the
+ *   stream, frames are dropped (and flagged), the sampler is never delayed.
+ *
+ * Not compiled on the development machine (no ESP-IDF there); the logic it calls lives in
+ * ../core and is compiled and tested on the host by tests/hardware/test_firmware_host.py.
+ */
+#include <stdint.h>
+
+#include "driver/gptimer.h"
+#include "driver/pulse_cnt.h"
+#include "driver/uart.h"
+#include "esp_random.h"
+#include "esp_system.h"
+#include "esp_timer.h"
+#include "freertos/FreeRTOS.h"
+#include "freertos/queue.h"
+#include "freertos/task.h"
+#include "sdkconfig.h"
+
+#include "wc_protocol.h"
+#include "wc_sampler.h"
+
+#define WC_FW_MAJOR 1
+#define WC_FW_MINOR 0
+#define WC_FW_PATCH 0
+#define WC_PCNT_LIMIT 30000
+#define WC_UART UART_NUM_0
+#define WC_QUEUE_LEN 64
+/* 140 wheel rpm x 12,000 counts/rev / 60 = 28,000 counts/s; allow 4x that per period. */
+#define WC_MAX_COUNTS_PER_S 112000u
+
+typedef struct {
+    uint8_t len;
+    uint8_t bytes[WC_SAMPLER_OUT_MAX];
+} wc_item_t;
+
+static pcnt_unit_handle_t s_left, s_right;
+static TaskHandle_t s_sampler_task;
+static QueueHandle_t s_tx_queue;
+static wc_sampler_t s_sampler;
+
+static pcnt_unit_handle_t make_encoder(int gpio_a, int gpio_b, bool invert)
+{
+    pcnt_unit_handle_t unit = NULL;
+    pcnt_channel_handle_t ch_a = NULL, ch_b = NULL;
+    pcnt_unit_config_t unit_cfg = {
+        .low_limit = -WC_PCNT_LIMIT,
+        .high_limit = WC_PCNT_LIMIT,
+        .flags.accum_count = 1,
+    };
+    pcnt_glitch_filter_config_t filter = {.max_glitch_ns = CONFIG_WC_GLITCH_FILTER_NS};
+    pcnt_chan_config_t a_cfg = {.edge_gpio_num = invert ? gpio_b : gpio_a,
+                                .level_gpio_num = invert ? gpio_a : gpio_b};
+    pcnt_chan_config_t b_cfg = {.edge_gpio_num = invert ? gpio_a : gpio_b,
+                                .level_gpio_num = invert ? gpio_b : gpio_a};
+
+    ESP_ERROR_CHECK(pcnt_new_unit(&unit_cfg, &unit));
+    ESP_ERROR_CHECK(pcnt_unit_set_glitch_filter(unit, &filter));
+    ESP_ERROR_CHECK(pcnt_new_channel(unit, &a_cfg, &ch_a));
+    ESP_ERROR_CHECK(pcnt_new_channel(unit, &b_cfg, &ch_b));
+    /* x4: every edge of A counts with direction from B's level, and vice versa. */
+    ESP_ERROR_CHECK(pcnt_channel_set_edge_action(ch_a, PCNT_CHANNEL_EDGE_ACTION_DECREASE,
+                                                 PCNT_CHANNEL_EDGE_ACTION_INCREASE));
+    ESP_ERROR_CHECK(pcnt_channel_set_level_action(ch_a, PCNT_CHANNEL_LEVEL_ACTION_KEEP,
+                                                  PCNT_CHANNEL_LEVEL_ACTION_INVERSE));
+    ESP_ERROR_CHECK(pcnt_channel_set_edge_action(ch_b, PCNT_CHANNEL_EDGE_ACTION_INCREASE,
+                                                 PCNT_CHANNEL_EDGE_ACTION_DECREASE));
+    ESP_ERROR_CHECK(pcnt_channel_set_level_action(ch_b, PCNT_CHANNEL_LEVEL_ACTION_KEEP,
+                                                  PCNT_CHANNEL_LEVEL_ACTION_INVERSE));
+    /* With accum_count, reaching a watch point at a limit folds the hardware count into the
+     * driver's accumulator (the counter itself resets to 0 there). */
+    ESP_ERROR_CHECK(pcnt_unit_add_watch_point(unit, WC_PCNT_LIMIT));
+    ESP_ERROR_CHECK(pcnt_unit_add_watch_point(unit, -WC_PCNT_LIMIT));
+    ESP_ERROR_CHECK(pcnt_unit_enable(unit));
+    ESP_ERROR_CHECK(pcnt_unit_clear_count(unit)); /* once, at boot; never again */
+    ESP_ERROR_CHECK(pcnt_unit_start(unit));
+    return unit;
+}
+
+static bool IRAM_ATTR on_alarm(gptimer_handle_t timer, const gptimer_alarm_event_data_t *edata,
+                               void *ctx)
+{
+    BaseType_t woken = pdFALSE;
+    (void)timer;
+    (void)edata;
+    (void)ctx;
+    vTaskNotifyGiveFromISR(s_sampler_task, &woken);
+    return woken == pdTRUE;
+}
+
+static void sampler_task(void *arg)
+{
+    wc_item_t item;
+    (void)arg;
+    for (;;) {
+        int left = 0, right = 0;
+        uint32_t t_us;
+        ulTaskNotifyTake(pdTRUE, portMAX_DELAY);
+        t_us = (uint32_t)esp_timer_get_time(); /* low 32 bits: wraps every 71.6 min */
+        pcnt_unit_get_count(s_left, &left);    /* back to back with the right wheel */
+        pcnt_unit_get_count(s_right, &right);
+        /* int -> uint32_t is defined modulo 2^32, which is what the wire carries. */
+        item.len = (uint8_t)wc_sampler_latch(&s_sampler, t_us, (uint32_t)left, (uint32_t)right,
+                                             item.bytes, sizeof item.bytes);
+        if (xQueueSend(s_tx_queue, &item, 0) != pdTRUE) {
+            wc_sampler_frames_dropped(&s_sampler);
+        }
+    }
+}
+
+static void uart_task(void *arg)
+{
+    wc_item_t item;
+    (void)arg;
+    for (;;) {
+        if (xQueueReceive(s_tx_queue, &item, portMAX_DELAY) == pdTRUE) {
+            uart_write_bytes(WC_UART, item.bytes, item.len);
+        }
+    }
+}
+
+void app_main(void)
+{
+    const uint32_t period_us = 1000000u / CONFIG_WC_SAMPLE_RATE_HZ;
+    const wc_hello_t identity = {
+        .boot_id = esp_random(),
+        .reset_reason = (uint8_t)esp_reset_reason(),
+        .fw_major = WC_FW_MAJOR,
+        .fw_minor = WC_FW_MINOR,
+        .fw_patch = WC_FW_PATCH,
+        .counts_per_rev = (uint16_t)(CONFIG_WC_PULSES_PER_REV * 4),
+        .belt_wheel_teeth = CONFIG_WC_BELT_WHEEL_TEETH,
+        .belt_encoder_teeth = CONFIG_WC_BELT_ENCODER_TEETH,
+        .sample_period_us = period_us,
+    };
+    const uart_config_t uart_cfg = {
+        .baud_rate = CONFIG_WC_UART_BAUD,
+        .data_bits = UART_DATA_8_BITS,
+        .parity = UART_PARITY_DISABLE,
+        .stop_bits = UART_STOP_BITS_1,
+        .flow_ctrl = UART_HW_FLOWCTRL_DISABLE,
+        .source_clk = UART_SCLK_DEFAULT,
+    };
+    const gptimer_config_t timer_cfg = {
+        .clk_src = GPTIMER_CLK_SRC_DEFAULT,
+        .direction = GPTIMER_COUNT_UP,
+        .resolution_hz = 1000000,
+    };
+    const gptimer_alarm_config_t alarm_cfg = {
+        .alarm_count = period_us,
+        .reload_count = 0,
+        .flags.auto_reload_on_alarm = true,
+    };
+    const gptimer_event_callbacks_t cbs = {.on_alarm = on_alarm};
+    gptimer_handle_t timer = NULL;
+
+    wc_sampler_init(&s_sampler, &identity, (uint32_t)(WC_MAX_COUNTS_PER_S / CONFIG_WC_SAMPLE_RATE_HZ));
+    ESP_ERROR_CHECK(uart_driver_install(WC_UART, 256, 4096, 0, NULL, 0));
+    ESP_ERROR_CHECK(uart_param_config(WC_UART, &uart_cfg));
+    s_left = make_encoder(CONFIG_WC_LEFT_A_GPIO, CONFIG_WC_LEFT_B_GPIO, CONFIG_WC_LEFT_INVERT);
+    s_right = make_encoder(CONFIG_WC_RIGHT_A_GPIO, CONFIG_WC_RIGHT_B_GPIO, CONFIG_WC_RIGHT_INVERT);
+    s_tx_queue = xQueueCreate(WC_QUEUE_LEN, sizeof(wc_item_t));
+    xTaskCreatePinnedToCore(uart_task, "wc_uart", 3072, NULL, 5, NULL, 0);
+    xTaskCreatePinnedToCore(sampler_task, "wc_sampler", 3072, NULL, configMAX_PRIORITIES - 2,
+                            &s_sampler_task, 1);
+    ESP_ERROR_CHECK(gptimer_new_timer(&timer_cfg, &timer));
+    ESP_ERROR_CHECK(gptimer_register_event_callbacks(timer, &cbs, NULL));
+    ESP_ERROR_CHECK(gptimer_enable(timer));
+    ESP_ERROR_CHECK(gptimer_set_alarm_action(timer, &alarm_cfg));
+    ESP_ERROR_CHECK(gptimer_start(timer));
+}

@@ -1,0 +1,114 @@
+"""Samples through the odometry core into pose rows: the one sink shared by live and replay.
+
+Both commands feed their samples to an :class:`OdometrySession`, so a replay of a raw log runs
+the same estimator on the same samples and writes the same rows. Rows go to a CSV file with
+``repr`` floats, which read back bit for bit, so "reproduces exactly" is checkable.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import NamedTuple
+
+from odometry.errors import ConfigError
+from odometry.estimator import OdometryEstimator
+from odometry.geometry import ChairGeometry
+from odometry.profile import Profile
+from odometry.samples import EncoderSample
+
+POSE_COLUMNS = ("t", "epoch", "x", "y", "heading", "heading_unwrapped", "v", "omega")
+
+
+class PoseRow(NamedTuple):
+    """One pose update.
+
+    Attributes:
+        t: Device time of the update [s].
+        epoch: Epoch of the sample that produced it [-].
+        x: Position [m].
+        y: Position [m].
+        heading: Heading in (-pi, pi] [rad].
+        heading_unwrapped: Continuous heading [rad].
+        v: Forward speed over the update [m/s].
+        omega: Yaw rate over the update [rad/s].
+    """
+
+    t: float
+    epoch: int
+    x: float
+    y: float
+    heading: float
+    heading_unwrapped: float
+    v: float
+    omega: float
+
+
+class OdometrySession:
+    """Runs the streaming estimator and records (and optionally writes) every pose update.
+
+    Args:
+        profile: Odometry profile.
+        geometry: Chair geometry; default the profile's or the nominal one.
+        poses_path: CSV file for the pose rows, or None.
+        keep_rows: Keep rows in memory (``rows``); turn off for very long live runs.
+    """
+
+    def __init__(
+        self,
+        profile: Profile,
+        geometry: ChairGeometry | None = None,
+        poses_path: str | Path | None = None,
+        keep_rows: bool = True,
+    ) -> None:
+        self.estimator = OdometryEstimator(profile, geometry)
+        self.rows: list[PoseRow] = []
+        self.updates = 0
+        self.last_epoch = 0
+        self._keep = keep_rows
+        self._file = None
+        self._writer = None
+        if poses_path is not None:
+            try:
+                Path(poses_path).parent.mkdir(parents=True, exist_ok=True)
+                self._file = open(poses_path, "w", newline="")  # noqa: SIM115 - see close()
+            except OSError as exc:
+                raise ConfigError(f"cannot write poses to {poses_path}: {exc.strerror}") from None
+            self._writer = csv.writer(self._file)
+            self._writer.writerow(POSE_COLUMNS)
+
+    def feed(self, sample: EncoderSample) -> bool:
+        """Update the estimator; True (and a new row) when the pose advanced."""
+        self.last_epoch = sample.epoch
+        if not self.estimator.update(sample):
+            return False
+        p, tw = self.estimator.pose, self.estimator.twist
+        row = PoseRow(p.t, sample.epoch, p.x, p.y, p.heading, p.heading_unwrapped, tw.v, tw.omega)
+        self.updates += 1
+        if self._keep:
+            self.rows.append(row)
+        if self._writer is not None:
+            self._writer.writerow([repr(v) for v in row])
+        return True
+
+    def flush(self) -> None:
+        """Push written rows to the file."""
+        if self._file is not None:
+            self._file.flush()
+
+    def close(self) -> None:
+        """Close the pose file; safe to call twice."""
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+            self._writer = None
+
+
+def read_poses(path: str | Path) -> list[PoseRow]:
+    """Read a pose CSV written by :class:`OdometrySession` back exactly."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if tuple(header or ()) != POSE_COLUMNS:
+            raise ConfigError(f"{path}: not a pose file (header {header!r})")
+        return [PoseRow(float(r[0]), int(r[1]), *(float(v) for v in r[2:])) for r in reader if r]

@@ -1,0 +1,181 @@
+"""``wheelchair-sim live --port PORT``: the chair's pose, live, from the ESP32 on a serial port.
+
+Needs only ``wheelchair-sim[hardware]`` (numpy, pyserial, cobs): Rerun is imported only when
+``--rerun`` asks for it, and then serves on 127.0.0.1 only. Every byte received is written to a
+raw log (flushed at least once a second) that ``wheelchair-sim replay`` turns back into the
+same poses.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+NAME = "live"
+HELP = "Estimate the chair's pose live from the ESP32 on a serial port, logging every byte."
+ORDER = 60
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the live options."""
+    parser.add_argument("--port", required=True, help="serial port (/dev/wheelchair-esp32, pty)")
+    parser.add_argument("--baud", type=int, default=921600, help="baud rate [bit/s]")
+    parser.add_argument("--profile", default="default", help="odometry profile name or TOML path")
+    parser.add_argument("--log", type=Path, help="raw log path (default logs/live-<time>.wcraw)")
+    parser.add_argument("--no-log", action="store_true", help="do not write a raw log")
+    parser.add_argument("--poses", type=Path, help="also write every pose update to this CSV")
+    parser.add_argument("--duration", type=float, help="stop after this many seconds [s]")
+    parser.add_argument(
+        "--max-gap-s",
+        type=float,
+        default=1800.0,
+        help="longest gap [s] joined up without starting a new epoch",
+    )
+    parser.add_argument(
+        "--reset-device",
+        action="store_true",
+        help="let opening the port toggle DTR/RTS (resets most ESP32 boards)",
+    )
+    parser.add_argument(
+        "--rerun",
+        action="store_true",
+        help="serve a live Rerun view on 127.0.0.1:9876 (needs rerun-sdk)",
+    )
+    parser.add_argument(
+        "--rerun-connect",
+        metavar="URL",
+        help="stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no status line, only the summary")
+
+
+class _Status:
+    """The terminal view: one status line, rewritten in place on a terminal."""
+
+    def __init__(self, quiet: bool) -> None:
+        self.quiet = quiet
+        self.tty = sys.stdout.isatty()
+        self._next = 0.0
+        self._dirty = False
+
+    def event(self, msg: str) -> None:
+        if self._dirty:
+            print()
+            self._dirty = False
+        print(msg, flush=True)
+
+    def tick(self, session: object, source: object, force: bool = False) -> None:
+        now = time.monotonic()
+        if self.quiet or (now < self._next and not force):
+            return
+        self._next = now + (0.25 if self.tty else 1.0)
+        p, tw = session.estimator.pose, session.estimator.twist
+        s = source.stats()
+        line = (
+            f"t={p.t:9.3f} s  x={p.x:8.3f} m  y={p.y:8.3f} m  "
+            f"heading={math.degrees(p.heading):7.2f} deg  v={tw.v:6.3f} m/s  "
+            f"w={tw.omega:6.3f} rad/s  epoch={session.last_epoch}  frames={s['frames']} "
+            f"lost={s['lost_frames']} crc={s['rejected_crc']} reconnects={s['reconnects']}"
+        )
+        if self.tty:
+            print("\r" + line + "\x1b[K", end="", flush=True)
+            self._dirty = True
+        else:
+            print(line, flush=True)
+
+
+def _open_rerun(args: argparse.Namespace, status: _Status) -> tuple[object, object]:
+    """The Rerun bridge module and a loopback live stream."""
+    try:
+        from wheelchair_sim import rerun_bridge
+    except ImportError as exc:
+        from odometry.errors import ConfigError
+
+        raise ConfigError(f"--rerun needs rerun-sdk ({exc}); pip install rerun-sdk") from None
+    rec = rerun_bridge.open_live(connect_url=args.rerun_connect)
+    if not args.rerun_connect:
+        status.event("Rerun: view with  rerun rerun+http://127.0.0.1:9876/proxy")
+    return rerun_bridge, rec
+
+
+def run(args: argparse.Namespace) -> int:
+    """Read the port until Ctrl-C or ``--duration``; print a summary."""
+    from hardware.rawlog import RawLogWriter
+    from hardware.serial_source import PortError, SerialSource
+    from hardware.session import OdometrySession
+    from odometry.profile import load_profile
+
+    profile = load_profile(args.profile)
+    status = _Status(args.quiet)
+    log_path = None
+    writer = None
+    if not args.no_log:
+        log_path = args.log or Path("logs") / time.strftime("live-%Y%m%d-%H%M%S.wcraw")
+        meta = {
+            "port": args.port,
+            "baud": args.baud,
+            "profile": profile.name,
+            "max_gap_s": args.max_gap_s,
+        }
+        writer = RawLogWriter(log_path, meta)
+    source = SerialSource(
+        args.port,
+        args.baud,
+        rawlog=writer,
+        max_gap_s=args.max_gap_s,
+        reset_device=args.reset_device,
+        on_event=status.event,
+    )
+    try:
+        source.open()
+    except PortError:
+        if writer is not None:  # nothing was recorded: leave no empty log behind
+            writer.close()
+            log_path.unlink(missing_ok=True)
+        raise
+    session = OdometrySession(profile, poses_path=args.poses, keep_rows=False)
+    bridge = rec = None
+    if args.rerun or args.rerun_connect:
+        bridge, rec = _open_rerun(args, status)
+    if log_path is not None:
+        status.event(f"raw log: {log_path}")
+    deadline = math.inf if args.duration is None else time.monotonic() + args.duration
+    warned = False
+    try:
+        source.start()
+        while time.monotonic() < deadline and (source.running or source.pending):
+            sample = source.get(timeout=0.1)
+            if sample is not None and session.feed(sample) and rec is not None:
+                p = session.estimator.pose
+                bridge.log_pose(rec, p.t, p.x, p.y, p.heading)
+            hello = source.link.unwrapper.hello
+            if hello is not None and not warned:
+                warned = True
+                if hello.counts_per_wheel_rev != session.estimator.geometry.counts_per_rev:
+                    status.event(
+                        f"warning: the device reports {hello.counts_per_wheel_rev:g} counts per "
+                        f"wheel revolution, the profile assumes "
+                        f"{session.estimator.geometry.counts_per_rev:g}"
+                    )
+            status.tick(session, source)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        source.stop()
+        for sample in source.drain():  # decoded before the stop: replay will see them too
+            session.feed(sample)
+        session.close()
+        if writer is not None:
+            writer.close()
+    status.tick(session, source, force=True)
+    if source.error is not None:
+        status.event(f"reader stopped on an error: {source.error!r}")
+    p = session.estimator.pose
+    status.event(
+        f"done: {session.updates} pose updates, final x={p.x:.4f} m y={p.y:.4f} m "
+        f"heading={math.degrees(p.heading):.2f} deg; link {source.stats()}"
+    )
+    return 1 if source.error is not None else 0

@@ -1,0 +1,65 @@
+"""``wheelchair-sim replay LOG --profile P``: a raw log through any odometry profile.
+
+The bytes of the log go through the same decoder, unwrapper and estimator as in ``live``, so
+with the profile of the live run the poses come out identical, bit for bit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+NAME = "replay"
+HELP = "Feed a raw log of the chair's serial stream through an odometry profile."
+ORDER = 61
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the replay options."""
+    parser.add_argument("log", type=Path, help="raw log written by `live` (or a bare byte dump)")
+    parser.add_argument("--profile", default="default", help="odometry profile name or TOML path")
+    parser.add_argument("--poses", type=Path, help="write every pose update to this CSV")
+    parser.add_argument(
+        "--max-gap-s",
+        type=float,
+        help="longest gap [s] joined up in one epoch (default: the live run's, from the log)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Replay the log and print what it held and where the chair ended."""
+    from hardware.rawlog import RawLogReplay, read_header
+    from hardware.session import OdometrySession
+    from hardware.unwrap import DEFAULT_MAX_GAP_S
+    from odometry.errors import ConfigError
+    from odometry.profile import load_profile
+
+    if not args.log.is_file():
+        raise ConfigError(f"raw log {args.log} does not exist")
+    profile = load_profile(args.profile)
+    header = read_header(args.log) or {}
+    max_gap_s = args.max_gap_s or header.get("max_gap_s", DEFAULT_MAX_GAP_S)
+    replay = RawLogReplay(args.log, max_gap_s)
+    session = OdometrySession(profile, poses_path=args.poses, keep_rows=False)
+    try:
+        samples = 0
+        for sample in replay:
+            samples += 1
+            session.feed(sample)
+    finally:
+        session.close()
+    p = session.estimator.pose
+    stats = replay.stats()
+    print(
+        f"{args.log}: {samples} samples in {stats['epoch'] + 1 if samples else 0} epoch(s), "
+        f"{session.updates} pose updates with profile {profile.name!r}"
+    )
+    print(
+        f"final pose: t={p.t:.3f} s x={p.x:.4f} m y={p.y:.4f} m "
+        f"heading={math.degrees(p.heading):.2f} deg"
+    )
+    print("link: " + ", ".join(f"{k}={v}" for k, v in stats.items() if v))
+    if args.poses is not None:
+        print(f"poses: {args.poses}")
+    return 0

@@ -1,0 +1,78 @@
+"""``wheelchair-sim virtual-chair SCENARIO``: the twin on a pseudo-terminal, as the ESP32.
+
+Prints the port to pass to ``wheelchair-sim live --port``; faults are typed on stdin while it
+runs: ``garbage N``, ``drop N``, ``reboot [DOWN_S]``, ``unplug [SECONDS]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import threading
+from pathlib import Path
+
+NAME = "virtual-chair"
+HELP = "Run a scenario's twin as a virtual ESP32 on a pseudo-terminal (for `live`)."
+ORDER = 62
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the virtual-chair options."""
+    parser.add_argument("scenario", help="scenario name or TOML path")
+    parser.add_argument("--seed", type=int, help="base seed (default: the scenario's)")
+    parser.add_argument("--trial", type=int, default=0, help="trial index")
+    parser.add_argument("--fast", action="store_true", help="as fast as the reader reads")
+    parser.add_argument("--speed", type=float, default=1.0, help="real-time factor")
+    parser.add_argument("--link", type=Path, help="symlink kept at the current pty")
+
+
+def _read_commands(chair: object) -> None:
+    """Apply fault commands typed on stdin until it closes."""
+    for line in sys.stdin:
+        words = line.split()
+        if not words:
+            continue
+        try:
+            arg = (
+                float(words[1])
+                if len(words) > 1
+                else {"reboot": 0.3, "unplug": 2.0}.get(words[0], 0.0)
+            )
+            chair.command(words[0], arg)
+            print(f"fault: {words[0]} {arg:g}", flush=True)
+        except ValueError as exc:
+            print(f"? {exc}", flush=True)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Stream the scenario into the pty until it ends, then hold the port until Ctrl-C."""
+    from odometry.errors import ConfigError
+    from wheelchair_sim.scenario import load_scenario
+    from wheelchair_sim.virtual_chair import VirtualChair
+
+    try:
+        from wheelchair_sim.runner import simulate_samples
+    except ImportError as exc:
+        raise ConfigError(f"the scenario runner is not available: {exc}") from None
+    if args.speed <= 0:
+        raise ConfigError(f"--speed must be positive, got {args.speed}")
+    scenario = load_scenario(args.scenario)
+    link = args.link or Path(tempfile.mkdtemp(prefix="wheelchair-")) / "ttyVCHAIR0"
+    samples = simulate_samples(scenario, args.seed, args.trial)
+    chair = VirtualChair(samples, realtime=not args.fast, speed=args.speed, link=link)
+    print(f"virtual chair on {chair.port} (stable link {link}); scenario {scenario.name}")
+    print(f"run:  wheelchair-sim live --port {link}")
+    print("faults on stdin: garbage N | drop N | reboot [DOWN_S] | unplug [SECONDS]", flush=True)
+    threading.Thread(target=_read_commands, args=(chair,), daemon=True).start()
+    try:
+        chair.start()
+        while not chair.done.wait(0.5):
+            pass
+        print(f"scenario finished: {chair.stats}; Ctrl-C closes the port", flush=True)
+        threading.Event().wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        chair.close()
+    return 0
