@@ -19,38 +19,10 @@ import numpy as np
 
 from odometry.batch import estimate_batch
 from odometry.estimator import OdometryEstimator
-from odometry.geometry import ChairGeometry
 from odometry.profile import Profile, load_profile
 from odometry.samples import EncoderSample
 from odometry.stages import UpdateInterval
-
-
-def synthetic_stream(
-    n: int, rate_hz: float, geometry: ChairGeometry | None = None, seed: int = 0
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """A chair driving curves forever: wheel speeds sweep slowly between -2 and 12 rad/s.
-
-    Args:
-        n: Number of samples [-].
-        rate_hz: Sample rate [Hz].
-        geometry: Gives the counts per wheel revolution; nominal when None.
-        seed: Seed of the jitter on the sample times.
-
-    Returns:
-        ``(t [s], left [counts], right [counts], epoch)`` arrays of length ``n``.
-    """
-    geometry = geometry or ChairGeometry()
-    rng = np.random.default_rng(seed)
-    period = 1.0 / rate_hz
-    t = np.arange(n) * period + rng.uniform(0.0, 0.2 * period, n)
-    # Wheel angle = integral of 5 + 7 sin(a t) [rad/s]: closed form, no drift from summing.
-    a_l, a_r = 0.05, 0.031
-    phi_l = 5.0 * t + 7.0 * (1.0 - np.cos(a_l * t)) / a_l
-    phi_r = 5.0 * t + 7.0 * (1.0 - np.cos(a_r * t)) / a_r
-    per_rad = geometry.counts_per_rev / (2.0 * math.pi)
-    left = np.floor(phi_l * per_rad).astype(np.int64)
-    right = np.floor(phi_r * per_rad).astype(np.int64)
-    return t, left, right, np.zeros(n, dtype=np.int64)
+from odometry.synthetic import samples_from_arrays, sweeping_stream
 
 
 def _time_streaming(samples: list[EncoderSample], profile: Profile) -> tuple[float, int]:
@@ -86,14 +58,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmark and print one line per profile."""
-    arrays = synthetic_stream(args.samples, args.rate)
-    t, left, right, epoch = arrays
-    samples = [
-        EncoderSample(ti, li, ri, ei)
-        for ti, li, ri, ei in zip(
-            t.tolist(), left.tolist(), right.tolist(), epoch.tolist(), strict=True
-        )
-    ]
+    arrays = sweeping_stream(args.samples, args.rate)
+    samples = samples_from_arrays(*arrays)
     runs: list[tuple[str, Profile]] = []
     for name in args.profiles:
         profile = load_profile(name)
