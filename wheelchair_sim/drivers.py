@@ -28,6 +28,10 @@ CREEP_OMEGA_RAD_S = 0.05
 STEER_GAIN = 1.5
 LOOKAHEAD_M = 0.8
 STEER_MAX_RAD_S = 0.5
+#: Planned angular deceleration of a turn per unit of its peak rate [1/s], and the lag of
+#: the drive train from command to yaw rate that a turn allows for when it lets go [s].
+TURN_DECEL_PER_S = 1.5
+TURN_LAG_S = 0.1
 #: Longest a stop waits for the chair to stand still [s].
 STOP_TIMEOUT_S = 3.0
 
@@ -107,19 +111,26 @@ class Driver:
     def turn_by(self, twin: Any, delta: float, rate_max: float, tol: float) -> Iterator[None]:
         """Turn in place by ``delta`` [rad] of true heading, at most ``rate_max`` [rad/s].
 
-        The rate follows sqrt(2 alpha |error|) so the chair slows into the target instead of
-        overshooting; alpha (2 rate_max per second) is well inside what the motors deliver.
+        The rate follows sqrt(2 alpha |error|) so the chair slows into the target (alpha =
+        TURN_DECEL_PER_S * rate_max, well inside what the motors deliver), and the command
+        drops to zero once the chair would coast into the tolerance within the drive train's
+        lag. An overshoot beyond the tolerance is turned back, as a person would.
         """
-        alpha = 2.0 * rate_max
+        alpha = TURN_DECEL_PER_S * rate_max
         done, last = 0.0, twin.truth().heading
         limit = round((abs(delta) / rate_max + 10.0) / self.dt)
         for _ in range(limit):
-            heading = twin.truth().heading
-            done += wrap(heading - last)
-            last = heading
+            s = twin.truth()
+            done += wrap(s.heading - last)
+            last = s.heading
             err = delta - done
-            if abs(err) < tol:
-                break
+            coasting = err * s.omega > 0 and abs(err) < abs(s.omega) * TURN_LAG_S + tol
+            if abs(err) < tol or coasting:
+                if abs(err) < tol and abs(s.omega) < STILL_OMEGA_RAD_S:
+                    break
+                twin.command_twist(0.0, 0.0)
+                yield
+                continue
             rate = max(CREEP_OMEGA_RAD_S, min(rate_max, math.sqrt(2.0 * alpha * abs(err))))
             twin.command_twist(0.0, math.copysign(rate, err))
             yield

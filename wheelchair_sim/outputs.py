@@ -168,7 +168,13 @@ def format_report(result: Any) -> str:
         lines += [table.format(), ""]
     s = summary(result)
     ep = s["endpoint_error_m"]
-    if n == 1:
+    if sc.driver.kind == "stand" and getattr(sc.variant, "on_stand", False):
+        est, true = (result.trials[0].metrics[k] for k in ("end_estimate", "end_truth"))
+        moved = math.hypot(est["x"] - true["x"], est["y"] - true["y"])
+        lines.append(
+            f"on the stand the chair stays put; the odometry believes it drove {moved:.1f} m"
+        )
+    elif n == 1:
         m = result.trials[0].metrics
         e = m["endpoint_error_m"]
         lines.append(

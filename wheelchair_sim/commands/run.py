@@ -60,11 +60,17 @@ def parse_set(items: list[str]) -> dict:
     return out
 
 
-def add_common(parser: argparse.ArgumentParser) -> None:
-    """Options shared by ``run`` and ``calibrate``: profile, seed, jobs, overrides."""
+def add_common(parser: argparse.ArgumentParser, profile_default: str | None = None) -> None:
+    """Options shared by ``run`` and ``calibrate``: profile, seed, jobs, encoders."""
     parser.add_argument(
         "--profile",
-        help="odometry profile: paper, default or a profile TOML file (default: the scenario's)",
+        default=profile_default,
+        help="odometry profile: paper, default or a profile TOML file (default: "
+        f"{profile_default or 'the scenario' + chr(39) + 's'})",
+    )
+    parser.add_argument(
+        "--encoders",
+        help="encoder preset instead of the scenario's: ideal, realistic, paper-chair",
     )
     parser.add_argument("--seed", type=seed_int, help="base seed (default: the scenario's)")
     parser.add_argument(
@@ -169,7 +175,10 @@ def run(args: argparse.Namespace) -> int:
     from wheelchair_sim.runner import run_scenario
     from wheelchair_sim.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario, parse_set(args.set))
+    overrides = parse_set(args.set)
+    if args.encoders:
+        overrides["encoders.preset"] = args.encoders
+    scenario = load_scenario(args.scenario, overrides)
     trials = args.trials or scenario.trials
     result = run_scenario(
         scenario,
