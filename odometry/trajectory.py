@@ -24,7 +24,8 @@ class Trajectory:
     """Poses of ``base_link`` in the ``odom`` frame at increasing times.
 
     Attributes:
-        t: Times [s], shape (N,), non-decreasing.
+        t: Times [s], shape (N,). Increasing within an epoch; an estimate's device time restarts
+            when the device reboots (interpolating *in* a trajectory needs increasing times).
         x: Positions along odom x [m], shape (N,).
         y: Positions along odom y [m], shape (N,).
         heading: Yaw wrapped to (-pi, pi] [rad], counter-clockwise positive.
@@ -45,8 +46,6 @@ class Trajectory:
     def __post_init__(self) -> None:
         t = _column("t", self.t, None)
         n = t.shape[0]
-        if n and np.any(np.diff(t) < 0):
-            raise ConfigError("trajectory.t must be non-decreasing")
         set_ = object.__setattr__
         set_(self, "t", t)
         for name in ("x", "y", "heading"):
@@ -88,6 +87,8 @@ class Trajectory:
         """
         if len(self) == 0:
             raise ConfigError("cannot interpolate an empty trajectory")
+        if np.any(np.diff(self.t) < 0):
+            raise ConfigError("cannot interpolate a trajectory whose times go back (a reboot?)")
         tq = np.asarray(t, dtype=np.float64)
         hu = np.interp(tq, self.t, self.heading_unwrapped)
         return Trajectory.from_unwrapped(

@@ -1,0 +1,108 @@
+"""The batch estimator agrees with the streaming one, on any stream."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from odometry import ConfigError, Pose, estimate_batch, estimate_stream, load_profile
+from odometry.integrators import Integrator
+from odometry.stages import Equaliser, RpmMap, SpeedSource, UpdateInterval
+from odometry.synthetic import samples_from_arrays
+
+PAPER, DEFAULT = load_profile("paper"), load_profile("default")
+PROFILES = {
+    "paper": PAPER,
+    "default": DEFAULT,
+    "default-every-sample": dataclasses.replace(DEFAULT, update=UpdateInterval(0.0)),
+    "paper-every-sample": dataclasses.replace(PAPER, update=UpdateInterval(0.0)),
+    "paper-counts-midpoint": dataclasses.replace(
+        PAPER, speed=SpeedSource("counts"), integrator=Integrator("midpoint")
+    ),
+    "window-exact-arc": dataclasses.replace(
+        DEFAULT,
+        update=UpdateInterval(0.1),
+        speed=SpeedSource("window", 0.03),
+        rpm_map=RpmMap(0.9, -20.0, 1.1, 15.0),
+        equaliser=Equaliser(True, 0.5),
+    ),
+}
+
+step = st.tuples(
+    st.sampled_from(["move"] * 12 + ["repeat", "back", "reboot"]),
+    st.floats(1e-4, 0.3),  # time step [s]
+    st.integers(-400, 400),  # left counts
+    st.integers(-400, 400),  # right counts
+)
+
+
+def build(steps):
+    """Arrays of a stream with repeated and backward times and reboots (time and counts reset)."""
+    t, left, right, epoch = [0.0], [0], [0], [0]
+    for kind, dt, dl, dr in steps:
+        if kind == "reboot":
+            t.append(dt)
+            left.append(dl)
+            right.append(dr)
+            epoch.append(epoch[-1] + 1)
+            continue
+        shift = {"move": dt, "repeat": 0.0, "back": -dt}[kind]
+        t.append(t[-1] + shift)
+        left.append(left[-1] + dl)
+        right.append(right[-1] + dr)
+        epoch.append(epoch[-1])
+    return np.array(t), np.array(left), np.array(right), np.array(epoch)
+
+
+def assert_agree(arrays, profile, start=None):
+    stream = estimate_stream(samples_from_arrays(*arrays), profile, start=start)
+    batch = estimate_batch(*arrays, profile, start=start)
+    assert len(stream) == len(batch)
+    np.testing.assert_array_equal(stream.t, batch.t)
+    np.testing.assert_allclose(batch.x, stream.x, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(batch.y, stream.y, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(batch.heading_unwrapped, stream.heading_unwrapped, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(batch.v, stream.v, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(batch.omega, stream.omega, rtol=0, atol=1e-9)
+    return stream
+
+
+@settings(max_examples=150, deadline=None)
+@given(steps=st.lists(step, max_size=400), name=st.sampled_from(sorted(PROFILES)))
+def test_streaming_equals_batch_on_random_streams(steps, name):
+    assert_agree(build(steps), PROFILES[name])
+
+
+@pytest.mark.parametrize("name", ["paper", "default", "default-every-sample", "window-exact-arc"])
+def test_streaming_equals_batch_on_a_long_stream(name):
+    # 60,000 samples at about 1 kHz with 1% backward times and a reboot every ~2,000 samples.
+    rng = np.random.default_rng(7)
+    n = 60_000
+    dt = rng.uniform(5e-4, 1.5e-3, n)
+    dt[rng.random(n) < 0.01] *= -1
+    epoch = np.cumsum(rng.random(n) < 5e-4)
+    t = np.cumsum(dt)
+    left = np.cumsum(rng.integers(-10, 40, n))
+    right = np.cumsum(rng.integers(-10, 40, n))
+    start = Pose(t=0.0, x=3.0, y=-1.0, heading=2.0)
+    stream = assert_agree((t, left, right, epoch), PROFILES[name], start)
+    # About 58 s of stream: even the 1 s paper interval updates dozens of times.
+    assert len(stream) > 40
+
+
+def test_empty_and_single_sample_streams():
+    empty = (np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
+    single = (np.array([2.0]), np.array([5]), np.array([6]), np.array([0]))
+    for arrays in (empty, single):
+        batch = estimate_batch(*arrays, DEFAULT)
+        stream = estimate_stream(samples_from_arrays(*arrays), DEFAULT)
+        assert len(batch) == len(stream) == 1
+        assert batch.t[0] == stream.t[0]
+        assert (batch.x[0], batch.y[0]) == (0.0, 0.0)
+
+
+def test_arrays_of_different_lengths_are_rejected():
+    with pytest.raises(ConfigError, match="1-D arrays of one length"):
+        estimate_batch(np.zeros(3), np.zeros(3), np.zeros(2), np.zeros(3), DEFAULT)
