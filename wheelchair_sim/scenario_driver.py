@@ -108,17 +108,19 @@ class DriverSpec:
     steps: tuple[StandStep, ...] = ()
 
 
-def _pair(t: Table, name: str, value: object, what: str) -> tuple[float, ...]:
+def _pair(t: Table, name: str, value: object, what: str, unit: str = "") -> tuple[float, ...]:
+    """A short array of numbers, e.g. ``[x, y]``; ``unit`` is said in the message."""
+    shape = f"[{what}]{f' in {unit}' if unit else ''}"
     if not isinstance(value, list) or len(value) != len(what.split(",")):
-        raise t.error(name, f"must be [{what}]")
-    return tuple(check_number(v, lambda p: t.error(name, f"must be [{what}]; {p}")) for v in value)
+        raise t.error(name, f"must be {shape}, got {value!r}")
+    return tuple(check_number(v, lambda p: t.error(name, f"must be {shape}; {p}")) for v in value)
 
 
 def _read_waypoints(t: Table) -> WaypointScript:
     marks = t.raw("waypoints")
     if not isinstance(marks, list) or not marks:
         raise t.error("waypoints", "must be a non-empty array of [x, y] marks in metres")
-    xy = tuple(_pair(t, f"waypoints[{i}]", m, "x, y") for i, m in enumerate(marks))
+    xy = tuple(_pair(t, f"waypoints[{i}]", m, "x, y", "metres") for i, m in enumerate(marks))
     xy = tuple((float(a), float(b)) for a, b in xy)
     return WaypointScript(
         marks=xy,
@@ -191,10 +193,12 @@ def read_driver(t: Table) -> DriverSpec:
         ConfigError: Naming the file and the dotted key of the first problem.
     """
     kind = t.string("kind", choices=DRIVER_KINDS)
-    x, y, heading_deg = _pair(t, "start", t.raw("start", [0.0, 0.0, 0.0]), "x, y, heading_deg")
+    x, y, heading_deg = _pair(
+        t, "start", t.raw("start", [0.0, 0.0, 0.0]), "x, y, heading_deg", "metres and degrees"
+    )
     delay = t.raw("start_delay_s", 1.0)
     if isinstance(delay, list):
-        low, high = _pair(t, "start_delay_s", delay, "low, high")
+        low, high = _pair(t, "start_delay_s", delay, "low, high", "seconds")
     else:
         low = high = check_number(delay, lambda p: t.error("start_delay_s", p))
     if low < 0 or high < low or high > 60:

@@ -156,7 +156,7 @@ def check_number(
     """``value`` as a float, or ``error(problem)`` when it is not a finite number in range."""
     u = f" {unit}" if unit else ""
     if not _is_number(value):
-        raise error(f"must be a number{u}, got {value!r}")
+        raise error(f"must be a number{f' [{unit}]' if unit else ''}, got {value!r}")
     value = float(value)
     if not math.isfinite(value):
         raise error(f"must be finite, got {value!r}")
@@ -258,7 +258,8 @@ def build_dataclass(
         and table prefixed.
     """
     hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls) if f.init]
+    fields = [f for f in dataclasses.fields(cls) if f.init]
+    names = [f.name for f in fields]
     kwargs = {}
     for key, value in data.items():
         dotted = f"{where}.{key}" if where else key
@@ -267,9 +268,23 @@ def build_dataclass(
                 f"{file}: {dotted} is not a known key (known keys: {', '.join(names)})"
             )
         kwargs[key] = coerce(value, hints[key], dotted, file)
+    if base is None:
+        for f in fields:
+            no_default = (
+                f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+            )
+            if no_default and f.name not in kwargs:
+                raise ConfigError(f"{file}: {where}.{f.name} is required")
     try:
         return dataclasses.replace(base, **kwargs) if base is not None else cls(**kwargs)
-    except ConfigError as exc:
-        raise ConfigError(f"{file}: [{where}] {exc}") from None
-    except (TypeError, ValueError) as exc:
-        raise ConfigError(f"{file}: [{where}] {exc}") from None
+    except (ConfigError, TypeError, ValueError) as exc:
+        raise ConfigError(f"{file}: {_rename(str(exc), names, where)}") from None
+
+
+def _rename(message: str, names: list[str], where: str) -> str:
+    """``"variant.mass must ..."`` -> ``"chair.mass must ..."``: the key as the file spells it."""
+    owner, dot, rest = message.partition(".")
+    field_name = rest.split(" ", 1)[0]
+    if dot and owner.isidentifier() and field_name in names:
+        return f"{where}.{rest}"
+    return f"[{where}] {message}"
