@@ -209,6 +209,11 @@ class StreamDecoder:
         self._buf = b""
         self._skipping = False  # inside an oversize run: drop bytes up to the next delimiter
 
+    @property
+    def buffered(self) -> int:
+        """Bytes held for an unfinished frame (never more than ``MAX_ENCODED_LEN``)."""
+        return len(self._buf)
+
     def reset(self) -> None:
         """Forget a partial frame (for instance after the port was reopened)."""
         self._buf = b""

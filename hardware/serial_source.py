@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import collections
 import contextlib
+import os
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -50,7 +51,7 @@ class SerialSource:
 
     def __init__(
         self,
-        port: str,
+        port: str | os.PathLike,
         baudrate: int = DEFAULT_BAUD,
         *,
         rawlog: _rl.RawLogWriter | None = None,
@@ -62,7 +63,7 @@ class SerialSource:
         reset_device: bool = False,
         on_event: Callable[[str], None] | None = None,
     ) -> None:
-        self.port = port
+        self.port = os.fspath(port)
         self.baudrate = baudrate
         self.rawlog = rawlog
         self.reconnect = reconnect

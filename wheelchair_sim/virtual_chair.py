@@ -11,9 +11,12 @@ iterable of samples drives it; :mod:`wheelchair_sim.commands.virtual_chair` feed
 
 from __future__ import annotations
 
+import fcntl
 import os
 import random
 import select
+import sys
+import termios
 import threading
 import time
 import tty
@@ -166,17 +169,24 @@ class VirtualChair:
         )
         #: The last sample whose SAMPLE frame went into the pty.
         self.last_delivered: EncoderSample | None = None
-        self._master = self._slave = -1
+        self._master = -1
+        self._poll = select.poll()
         self.port = ""
         self._plug()
 
     # -- the pseudo-terminal --
 
     def _plug(self) -> None:
-        self._master, self._slave = os.openpty()
-        tty.setraw(self._slave)  # before any write, or the cooked tty echoes bytes back
-        os.set_blocking(self._master, False)
-        self.port = os.ttyname(self._slave)
+        master, slave = os.openpty()
+        tty.setraw(slave)  # before any write, or the cooked tty echoes bytes back
+        self.port = os.ttyname(slave)
+        # Our own slave fd is closed, so the master polls POLLHUP exactly while no reader has
+        # the port open: that is how "as fast as the reader takes them" waits for a reader.
+        os.close(slave)
+        os.set_blocking(master, False)
+        self._master = master
+        self._poll = select.poll()
+        self._poll.register(master, select.POLLOUT | select.POLLHUP)
         if self.link is not None:
             tmp = self.link.with_name(self.link.name + ".tmp")
             tmp.unlink(missing_ok=True)
@@ -186,30 +196,68 @@ class VirtualChair:
     def _unplug(self) -> None:
         if self.link is not None:
             self.link.unlink(missing_ok=True)
-        for fd in (self._master, self._slave):
-            if fd >= 0:
-                os.close(fd)
-        self._master = self._slave = -1
+        if self._master >= 0:
+            os.close(self._master)
+        self._master = -1
+
+    @property
+    def reader_attached(self) -> bool:
+        """True while some process has the pty open."""
+        if self._master < 0:
+            return False
+        return not any(ev & select.POLLHUP for _, ev in self._poll.poll(0))
+
+    def unread_bytes(self) -> int:
+        """Bytes written into the pty that the reader has not read yet."""
+        if self._master < 0:
+            return 0
+        try:
+            fd = os.open(self.port, os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+        except OSError:
+            return 0
+        try:
+            buf = fcntl.ioctl(fd, termios.FIONREAD, b"\0\0\0\0")
+        finally:
+            os.close(fd)
+        return int.from_bytes(buf, sys.byteorder)
+
+    def _drain(self, timeout_s: float = 2.0) -> None:
+        """Fast mode: let the reader catch up, so an unplug cuts the line, not a backlog."""
+        deadline = time.monotonic() + timeout_s
+        while self.unread_bytes() and time.monotonic() < deadline and not self._stop.is_set():
+            time.sleep(0.005)
 
     def close(self) -> None:
         """Stop streaming and remove the pty (and the link)."""
         self.stop()
-        if self._master >= 0:
-            self._unplug()
+        self._unplug()
+
+    def _wait_writable(self) -> bool:
+        """Fast mode: wait for a reader with room in the pty; False if stopped first."""
+        while not self._stop.is_set():
+            events = self._poll.poll(100)
+            if events and not any(ev & select.POLLHUP for _, ev in events):
+                return True
+        return False
 
     def _write(self, data: bytes) -> bool:
-        """Write all of ``data``; in real time give up (False) when the pty is full."""
+        """Write all of ``data``; in real time give up (False) when the pty is full.
+
+        With no reader attached, real time sends into the void (counted, not an error) and
+        fast mode waits for one.
+        """
+        if not self.reader_attached:
+            if self.realtime:
+                self.stats["unread"] += 1
+                return True
+            if not self._wait_writable():
+                return False
         view = memoryview(data)
         while view:
             try:
                 view = view[os.write(self._master, view) :]
             except BlockingIOError:
-                if self.realtime:
-                    return False
-                while not self._stop.is_set():
-                    if select.select([], [self._master], [], 0.1)[1]:
-                        break
-                else:
+                if self.realtime or not self._wait_writable():
                     return False
         self.stats["bytes"] += len(data)
         return True
@@ -264,8 +312,9 @@ class VirtualChair:
                     else:
                         unplugged_until = sample.t + fault.arg
                         self.stats["unplugs"] += 1
-                        if self._master >= 0:
-                            self._unplug()
+                        if not self.realtime:
+                            self._drain()
+                        self._unplug()
                 if down_until > -float("inf"):
                     if sample.t < down_until:
                         continue  # powered off: counts during the boot are lost, as on the chair
