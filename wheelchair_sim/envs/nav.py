@@ -20,7 +20,7 @@ from wheelchair_sim.envs.options import (
     resolve,
 )
 from wheelchair_sim.envs.route import RewardWeights, RouteProgress, square_waypoints
-from wheelchair_sim.twin import ChairTwin
+from wheelchair_sim.twin import ChairTwin, TruthState
 
 TASKS = ("goal", "square")
 #: Default time limit of each task [s].
@@ -241,10 +241,11 @@ class WheelchairNavEnv(gym.Env):
         """Hold the joystick for ``action_dt`` seconds; returns Gymnasium's 5-tuple."""
         if self._twin is None:
             raise gym.error.ResetNeeded("call reset() before step()")
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(2), -1.0, 1.0)
+        # Python floats: np.clip costs more than the rest of this method for two numbers.
+        a0, a1 = (min(1.0, max(-1.0, float(v))) for v in np.asarray(action).reshape(2))
         lim = self._twin.limits
-        forward = a[0] * (lim.max_forward_m_s if a[0] >= 0 else lim.max_reverse_m_s)
-        self._twin.command_twist(forward, a[1] * lim.max_yaw_rate_rad_s)
+        forward = a0 * (lim.max_forward_m_s if a0 >= 0 else lim.max_reverse_m_s)
+        self._twin.command_twist(forward, a1 * lim.max_yaw_rate_rad_s)
         odom = self._odom
         for _ in range(self._periods):
             for sample in self._twin.step():
@@ -259,14 +260,15 @@ class WheelchairNavEnv(gym.Env):
         self._terms = {
             "reward_progress": w.progress * progress,
             "reward_path": -w.path * self._route.cross_track(position) * self.dt,
-            "reward_effort": -w.effort * float(a @ a) * self.dt,
+            "reward_effort": -w.effort * (a0 * a0 + a1 * a1) * self.dt,
             "reward_waypoint": w.waypoint * reached,
             "reward_tip": -w.tip if self._tipped else 0.0,
         }
         reward = sum(self._terms.values())
         terminated = self._route.done or self._tipped
         truncated = not terminated and self._steps >= self._max_steps
-        return self._observation(), float(reward), bool(terminated), bool(truncated), self._info()
+        obs = self._observation()
+        return obs, float(reward), bool(terminated), bool(truncated), self._info(truth)
 
     def render(self) -> np.ndarray | None:
         """An ``(H, W, 3)`` uint8 frame in ``rgb_array`` mode, else None."""
@@ -346,7 +348,6 @@ class WheelchairNavEnv(gym.Env):
             self._odom.pose, self._odom.twist, self._route.active, self.observation_space
         )
 
-    def _info(self) -> dict[str, Any]:
-        return make_info(
-            self._twin.truth(), self._odom.pose, self._route, self._tipped, self._terms
-        )
+    def _info(self, truth: TruthState | None = None) -> dict[str, Any]:
+        truth = truth or self._twin.truth()
+        return make_info(truth, self._odom.pose, self._route, self._tipped, self._terms)

@@ -75,7 +75,9 @@ def observe(pose: Pose, twist: Twist, goal: np.ndarray, space: spaces.Box) -> np
          -s * dx + c * dy],
         dtype=np.float32,
     )  # fmt: skip
-    return np.clip(obs, space.low, space.high)
+    # Two ufuncs in place: np.clip's Python wrapper costs more than building the array.
+    np.minimum(obs, space.high, out=obs)
+    return np.maximum(obs, space.low, out=obs)
 
 
 def make_info(
