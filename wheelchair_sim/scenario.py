@@ -79,6 +79,7 @@ class Scenario:
         encoder_errors: The encoder error sources (``wheelchair_sim.encoders.EncoderErrors``).
         driver: The driver and its script.
         profile: Odometry profile: ``"paper"``, ``"default"`` or an absolute TOML path.
+        raw: The parsed TOML (after overrides), for reference.
     """
 
     name: str
