@@ -179,3 +179,12 @@ def test_simulate_samples_is_the_runs_encoder_stream():
     got = SampleArrays.from_samples(stream)
     assert np.array_equal(got.t, run.samples.t)
     assert np.array_equal(got.right_ticks, run.samples.right_ticks)
+
+
+def test_time_limit_stops_a_trial_and_says_so():
+    sc = load_scenario("square-6x6", {"max_duration_s": 5.0})
+    trial = run_scenario(sc, jobs=1).trials[0]
+    # 5 s at 50 Hz control: the last truth row is at 5.0 s, and no corner was reached.
+    assert trial.truth.t[-1] == pytest.approx(5.0)
+    assert trial.events[-1] == (pytest.approx(5.0), "time limit 5 s reached")
+    assert trial.corners == []
