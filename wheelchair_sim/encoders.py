@@ -38,7 +38,16 @@ def _interp(knots: tuple[float, ...], values: tuple[float, ...], x: float) -> fl
 class _Wheel:
     """One wheel's encoder state: dead band, read angle, integer count offset."""
 
-    __slots__ = ("offset", "radius", "read", "shaft", "speed_error", "wheel")
+    __slots__ = (
+        "miss_gap",
+        "offset",
+        "radius",
+        "read",
+        "shaft",
+        "speed_error",
+        "spur_gap",
+        "wheel",
+    )
 
     def __init__(self, angle: float, speed_error: tuple[float, ...], radius: float) -> None:
         self.wheel = angle  # true wheel angle at the last latch [rad]
@@ -47,6 +56,8 @@ class _Wheel:
         self.offset = 0  # missed and spurious counts [counts]
         self.speed_error = speed_error
         self.radius = radius  # nominal wheel radius [m]
+        self.miss_gap = 0  # true counts until the next missed count
+        self.spur_gap = 0  # true counts until the next spurious count
 
 
 class SimulatedEncoders:
@@ -79,14 +90,30 @@ class SimulatedEncoders:
         self._t0 = t
         self._loads = (0.0, 0.0)
         self._random = e.missed_count_prob > 0 or e.spurious_count_prob > 0
+        self._half_backlash = e.backlash_rad / 2.0
+        self._stiffness = e.tyre_stiffness_n_per_m
+        self._knots = e.speed_error_knots_rad_s
+        # Rare events are drawn as gaps (geometric: one Bernoulli trial per count or frame),
+        # so a latch costs no random draw unless an event falls in it.
+        for w in (self._left, self._right):
+            w.miss_gap = self._gap(e.missed_count_prob)
+            w.spur_gap = self._gap(e.spurious_count_prob)
+        self._drop_gap = self._gap(e.dropped_frame_prob)
+        self._jitter: list[float] = []
         self.next_time = self._schedule()
+
+    def _gap(self, p: float) -> int:
+        return int(self._rng.geometric(p)) if p > 0 else -1
 
     def _schedule(self) -> float:
         self._index += 1
         t = self._t0 + self._index * self.errors.sample_period_s
         if self.errors.sample_jitter_s > 0:
-            limit = self.errors.sample_period_s / 4
-            t += float(np.clip(self._rng.normal(0.0, self.errors.sample_jitter_s), -limit, limit))
+            if not self._jitter:
+                limit = self.errors.sample_period_s / 4
+                block = self._rng.normal(0.0, self.errors.sample_jitter_s, 1024)
+                self._jitter = np.clip(block, -limit, limit).tolist()[::-1]
+            t += self._jitter.pop()
         return t
 
     def set_loads(self, left_n: float, right_n: float) -> None:
@@ -107,14 +134,16 @@ class SimulatedEncoders:
         right = self._count(self._right, right_angle, dt, self._loads[1])
         self.next_time = self._schedule()
         e = self.errors
-        if e.dropped_frame_prob > 0 and self._rng.random() < e.dropped_frame_prob:
-            return None
+        if self._drop_gap > 0:
+            self._drop_gap -= 1
+            if self._drop_gap == 0:
+                self._drop_gap = self._gap(e.dropped_frame_prob)
+                return None
         stamp = t * (1.0 + e.clock_drift_ppm * 1e-6) if e.clock_drift_ppm else t
         return EncoderSample(stamp, left, right)
 
     def _count(self, w: _Wheel, angle: float, dt: float, load: float) -> int:
-        e = self.errors
-        half = e.backlash_rad / 2.0
+        half = self._half_backlash
         shaft = w.shaft
         if angle - shaft > half:
             shaft = angle - half
@@ -124,26 +153,41 @@ class SimulatedEncoders:
         w.shaft = shaft
         w.wheel = angle
         scale = 1.0
-        if e.tyre_stiffness_n_per_m > 0 and load > 0:
-            scale = w.radius / (w.radius - load / e.tyre_stiffness_n_per_m)
-        if w.speed_error and dt > 0:
-            scale += _interp(e.speed_error_knots_rad_s, w.speed_error, abs(step) / dt)
-        before = math.floor(w.read * self._counts_per_rad)
-        w.read += step * scale if scale != 1.0 else step
+        if self._stiffness > 0.0 and load > 0.0:
+            scale = w.radius / (w.radius - load / self._stiffness)
+        if w.speed_error and dt > 0.0:
+            scale += _interp(self._knots, w.speed_error, abs(step) / dt)
+        read = w.read
+        w.read = read + step * scale
         counts = math.floor(w.read * self._counts_per_rad)
-        if self._random and counts != before:
-            w.offset += self._glitches(counts - before)
+        if self._random:
+            before = math.floor(read * self._counts_per_rad)
+            n = abs(counts - before)
+            if n >= w.miss_gap > 0 or n >= w.spur_gap > 0:
+                w.offset += self._glitches(w, counts - before)
+            else:
+                w.miss_gap -= n
+                w.spur_gap -= n
         return counts + w.offset
 
-    def _glitches(self, delta: int) -> int:
+    def _glitches(self, w: _Wheel, delta: int) -> int:
+        """Missed (-1 each, against the motion) and spurious (+-1) counts among |delta| counts."""
         e, n = self.errors, abs(delta)
         change = 0
         if e.missed_count_prob > 0:
-            change -= int(self._rng.binomial(n, e.missed_count_prob)) * (1 if delta > 0 else -1)
+            left = n
+            while w.miss_gap <= left:
+                left -= w.miss_gap
+                change -= 1 if delta > 0 else -1
+                w.miss_gap = self._gap(e.missed_count_prob)
+            w.miss_gap -= left
         if e.spurious_count_prob > 0:
-            k = int(self._rng.binomial(n, e.spurious_count_prob))
-            if k:
-                change += 2 * int(self._rng.binomial(k, 0.5)) - k
+            left = n
+            while w.spur_gap <= left:
+                left -= w.spur_gap
+                change += 1 if self._rng.random() < 0.5 else -1
+                w.spur_gap = self._gap(e.spurious_count_prob)
+            w.spur_gap -= left
         return change
 
 

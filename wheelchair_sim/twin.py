@@ -76,7 +76,7 @@ class ChairTwin:
         self._ctrl = [int(m.actuator_ctrladr[a]) for a in self._motors]
         self._act = [int(m.actuator_actadr[a]) for a in self._motors]
         self._brakes = [m.equality(f"{s}_brake").id for s in ("left", "right")]
-        self._tyres = {m.geom(f"{s}_tyre").id: i for i, s in enumerate(("left", "right"))}
+        self._load_adr = [int(m.sensor(f"{s}_tyre_load").adr[0]) for s in ("left", "right")]
         # dcmotor parameters: gainprm = [R, K, ..., kd at 6, Vmax at 7]; dynprm[7] = slewmax.
         self._res = float(m.actuator_gainprm[self._motors[0], 0])
         self._kmot = float(m.actuator_gainprm[self._motors[0], 1])
@@ -89,7 +89,6 @@ class ChairTwin:
         self._errors = encoder_errors or EncoderErrors()
         self._encoders = SimulatedEncoders(self.nominal_geometry, self._errors, seed)
         self._compress = self._errors.tyre_stiffness_n_per_m > 0
-        self._force6 = np.zeros(6)
         self.reset()
 
     # -- state -------------------------------------------------------------------------------
@@ -140,7 +139,7 @@ class ChairTwin:
     @property
     def brake_engaged(self) -> bool:
         """True while the parking brakes lock the wheels."""
-        return bool(self.data.eq_active[self._brakes[0]])
+        return self._braked
 
     @property
     def slip_ratios(self) -> tuple[float, float]:
@@ -226,54 +225,51 @@ class ChairTwin:
         """The chair controller's work at the control rate: brake, then the speed integral."""
         d = self.data
         cmd = self._cmd
-        left_w, right_w = self.wheel_speeds
+        qvel, act = d.qvel, d.act
+        speeds = (float(qvel[self._vadr[0]]), float(qvel[self._vadr[1]]))
+        ramped = (float(act[self._act[0]]), float(act[self._act[1]]))
         if cmd[0] != 0.0 or cmd[1] != 0.0:
             self._still = 0.0
-            self._set_brakes(False)
-        elif not self.brake_engaged:
-            ramp_done = abs(d.act[self._act[0]]) < 1e-9 and abs(d.act[self._act[1]]) < 1e-9
-            stopped = max(abs(left_w), abs(right_w)) < self.limits.brake_engage_rad_s
+            if self._braked:
+                self._set_brakes(False)
+        elif not self._braked:
+            ramp_done = abs(ramped[0]) < 1e-9 and abs(ramped[1]) < 1e-9
+            stopped = max(abs(speeds[0]), abs(speeds[1])) < self.limits.brake_engage_rad_s
             self._still = self._still + self.control_dt if ramp_done and stopped else 0.0
             if self._still >= _SETTLE_S:
                 self._set_brakes(True)
         ctrl = d.ctrl
-        if self.brake_engaged:
+        if self._braked:
             self._ff = [0.0, 0.0]
-            ctrl[self._ctrl[0]] = ctrl[self._ctrl[1]] = 0.0
-            ctrl[self._ctrl[0] + 1] = ctrl[self._ctrl[1] + 1] = 0.0
+            for adr in self._ctrl:
+                ctrl[adr] = ctrl[adr + 1] = 0.0
             return
-        for i, speed in enumerate((left_w, right_w)):
-            ramped = float(d.act[self._act[i]])
-            error = ramped - speed
+        kd, tau_max, k_over_r = self._kd, self._tau_max, self._kmot / self._res
+        for i in (0, 1):
+            speed = speeds[i]
+            error = ramped[i] - speed
             ff = self._ff[i]
-            wanted = self._kd * error + ff
+            wanted = kd * error + ff
             # Conditional integration (anti-windup): only once the ramp has reached the
             # command (its lag is no steady error) and while the drive can deliver more.
             sign = 1.0 if wanted >= 0 else -1.0
-            available = min(
-                self._tau_max, self._kmot / self._res * (self._vmax - sign * self._kmot * speed)
-            )
-            if abs(ramped - cmd[i]) < 1e-9 and abs(wanted) < available:
+            available = min(tau_max, k_over_r * (self._vmax - sign * self._kmot * speed))
+            if abs(ramped[i] - cmd[i]) < 1e-9 and abs(wanted) < available:
                 ff += SPEED_INTEGRAL_GAIN * error * self.control_dt
-                ff = min(max(ff, -self._tau_max), self._tau_max)
+                ff = min(max(ff, -tau_max), tau_max)
             self._ff[i] = ff
             ctrl[self._ctrl[i]] = cmd[i]
             ctrl[self._ctrl[i] + 1] = ff
 
     def _set_brakes(self, on: bool) -> None:
         m, d = self.model, self.data
+        self._braked = on
         for eq, adr in zip(self._brakes, self._qadr, strict=True):
             if on:
                 m.eq_data[eq, 0] = d.qpos[adr] - m.qpos0[adr]
             d.eq_active[eq] = 1 if on else 0
 
     def _tyre_loads(self) -> tuple[float, float]:
-        d = self.data
-        loads = [0.0, 0.0]
-        for i in range(d.ncon):
-            c = d.contact[i]
-            side = self._tyres.get(int(c.geom[0]), self._tyres.get(int(c.geom[1])))
-            if side is not None:
-                mujoco.mj_contactForce(self.model, d, i, self._force6)
-                loads[side] += float(self._force6[0])
-        return loads[0], loads[1]
+        """Normal loads on the drive tyres [N] from the touch sensors (one physics step old)."""
+        data = self.data.sensordata
+        return float(data[self._load_adr[0]]), float(data[self._load_adr[1]])

@@ -56,11 +56,13 @@
         <joint name="left_wheel" class="drive"/>
         <geom name="left_hub" type="cylinder" size="0.08 0.04" zaxis="0 1 0" mass="2.9"/>
         <geom name="left_tyre" class="tyre" mass="1.5"/>
+        <site name="left_tyre_load" type="sphere" size="0.2" group="5"/>
       </body>
       <body name="right_wheel" pos="0 -0.275 0">
         <joint name="right_wheel" class="drive"/>
         <geom name="right_hub" type="cylinder" size="0.08 0.04" zaxis="0 1 0" mass="2.9"/>
         <geom name="right_tyre" class="tyre" mass="1.5"/>
+        <site name="right_tyre_load" type="sphere" size="0.2" group="5"/>
       </body>
       <!-- Swivel axes 0.45 m ahead of the axle; the caster axle trails 0.05 m behind. -->
       <body name="left_fork" pos="0.45 0.22 -0.075">
@@ -95,14 +97,20 @@
   </equality>
 
   <actuator>
-    <!-- Hub motors: K = 24 V / 14.66 rad/s, R from 13.5 N m at 11.1 rad/s (README). The
+    <!-- Hub motors: K = 24 V / 14.66 rad/s, R from 13.51 N m (150 W) at 11.1 rad/s (README). The
          on-board controller: speed gain 20 N m s/rad, setpoint slew 6.67 rad/s^2 (1 m/s^2),
          drive voltage clamped to the 24 V battery, torque limited to 30 N m. -->
-    <dcmotor name="left_motor" joint="left_wheel" motorconst="1.637" resistance="0.7069"
+    <dcmotor name="left_motor" joint="left_wheel" motorconst="1.6370" resistance="0.7061"
       input="vel ff" controller="0 0 20 6.67 0 24" saturation="30"/>
-    <dcmotor name="right_motor" joint="right_wheel" motorconst="1.637" resistance="0.7069"
+    <dcmotor name="right_motor" joint="right_wheel" motorconst="1.6370" resistance="0.7061"
       input="vel ff" controller="0 0 20 6.67 0 24" saturation="30"/>
   </actuator>
+
+  <sensor>
+    <!-- Normal load on each drive tyre, for the encoders' tyre-compression error. -->
+    <touch name="left_tyre_load" site="left_tyre_load"/>
+    <touch name="right_tyre_load" site="right_tyre_load"/>
+  </sensor>
 
   <keyframe>
     <key name="home" qpos="0 0 0.15 1 0 0 0 0 0 0 0 0 0"/>

@@ -1,0 +1,168 @@
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from twin_helpers import run
+
+from odometry.paper_data import table1_tachometer_rpm, table2_wheel_speed_rad_s
+from wheelchair_sim.encoders import ENCODER_PRESETS, EncoderErrors, window_speeds
+from wheelchair_sim.model import ChairVariant
+from wheelchair_sim.twin import ChairTwin
+
+STAND = ChairVariant(on_stand=True)
+RAD_PER_COUNT = 2 * math.pi / (600 * 4 * 5)  # 600 PPR, x4 decoding, 1:5 belt
+
+
+def rpm(rad_s):
+    return np.asarray(rad_s) * 60 / (2 * math.pi)
+
+
+def test_ideal_counts_match_the_true_wheel_angle_to_one_count():
+    twin = ChairTwin(control_dt=0.01)  # one latch per control period, at its end
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        twin.command_twist(rng.uniform(-0.6, 1.2), rng.uniform(-1.5, 1.5))
+        for _ in range(25):
+            (sample,) = twin.step()
+            left, right = twin.wheel_angles
+            assert sample.t == pytest.approx(twin.time)
+            assert abs(sample.left_ticks - left / RAD_PER_COUNT) < 1.0
+            assert abs(sample.right_ticks - right / RAD_PER_COUNT) < 1.0
+
+
+def test_latches_between_control_steps_land_at_their_instants():
+    errors = EncoderErrors(sample_period_s=0.007)  # does not divide the 0.02 s control period
+    twin = ChairTwin(STAND, encoder_errors=errors)
+    twin.command_wheels(10.0, -10.0)
+    samples = run(twin, 4.0)  # ramp 1.5 s, then steady
+    t = np.array([s.t for s in samples])
+    assert np.diff(t) == pytest.approx(0.007)
+    # At steady speed, counts grow by w dt / (rad per count) between latches.
+    late = samples[-100:]
+    d_left = np.diff([s.left_ticks for s in late]) * RAD_PER_COUNT / 0.007
+    d_right = np.diff([s.right_ticks for s in late]) * RAD_PER_COUNT / 0.007
+    left_w, right_w = twin.wheel_speeds
+    assert np.mean(d_left) == pytest.approx(left_w, rel=1e-3)
+    assert np.mean(d_right) == pytest.approx(right_w, rel=1e-3)
+
+
+def test_same_seed_same_samples_other_seed_other_samples():
+    def trace(seed):
+        twin = ChairTwin(STAND, encoder_errors=ENCODER_PRESETS["realistic"], seed=seed)
+        twin.command_wheels(12.0, 12.0)
+        return run(twin, 3.0)
+
+    assert trace(5) == trace(5)
+    assert trace(5) != trace(6)
+
+
+def stand_run(errors, left=10.0, right=10.0, seconds=3.0, seed=0):
+    twin = ChairTwin(STAND, encoder_errors=errors, seed=seed)
+    twin.command_wheels(left, right)
+    return twin, run(twin, seconds)
+
+
+def test_backlash_opens_a_dead_band_on_reversal():
+    backlash = 0.05
+    twin = ChairTwin(STAND, encoder_errors=EncoderErrors(backlash_rad=backlash), control_dt=0.01)
+    twin.command_wheels(3.0, 3.0)
+    run(twin, 1.0)
+    (before,) = twin.step()
+    lag_before = twin.wheel_angles[0] - before.left_ticks * RAD_PER_COUNT
+    twin.command_wheels(-3.0, -3.0)
+    run(twin, 3.0)
+    (after,) = twin.step()
+    lag_after = twin.wheel_angles[0] - after.left_ticks * RAD_PER_COUNT
+    # Forward, the shaft trails by half the band; backward it leads by half: a jump of one band.
+    assert lag_before - lag_after == pytest.approx(backlash, abs=2 * RAD_PER_COUNT)
+
+
+def test_missed_counts_lose_their_share_and_spurious_counts_average_out():
+    _, ideal = stand_run(EncoderErrors())
+    _, missed = stand_run(EncoderErrors(missed_count_prob=0.01))
+    _, spurious = stand_run(EncoderErrors(spurious_count_prob=0.01))
+    n = ideal[-1].left_ticks
+    assert missed[-1].left_ticks / n == pytest.approx(0.99, abs=0.001)
+    # +-1 glitches at 1% of n counts: zero mean, standard deviation sqrt(0.01 n).
+    assert abs(spurious[-1].left_ticks - n) < 5 * math.sqrt(0.01 * n)
+    assert spurious[-1].left_ticks != n
+
+
+def test_dropped_frames_lose_no_distance():
+    _, ideal = stand_run(EncoderErrors())
+    _, dropped = stand_run(EncoderErrors(dropped_frame_prob=0.2))
+    # 300 latches in 3 s, each lost with probability 0.2: 240 +- 5 sigma (sigma 6.9).
+    assert abs(len(dropped) - 240) < 35
+    by_time = {s.t: s for s in ideal}
+    for sample in dropped:
+        assert sample == by_time[sample.t]  # cumulative counts: a lost frame is just not seen
+
+
+def test_jitter_and_clock_drift_stamp_the_latches():
+    sigma = 5e-4
+    _, jittered = stand_run(EncoderErrors(sample_jitter_s=sigma))
+    intervals = np.diff([s.t for s in jittered])
+    # Independent jitter on both ends of each interval: std sqrt(2) sigma.
+    assert np.std(intervals) == pytest.approx(math.sqrt(2) * sigma, rel=0.2)
+    assert np.mean(intervals) == pytest.approx(0.01, rel=1e-3)
+    _, drifting = stand_run(EncoderErrors(clock_drift_ppm=1000.0))
+    assert drifting[-1].t == pytest.approx(3.0 * 1.001)
+
+
+def test_tyre_compression_adds_counts_as_the_loaded_radius_shrinks():
+    stiffness = 1e5
+    twin = ChairTwin(encoder_errors=EncoderErrors(tyre_stiffness_n_per_m=stiffness))
+    twin.command_twist(1.0, 0.0)
+    samples = run(twin, 3.0)
+    ratio = samples[-1].left_ticks * RAD_PER_COUNT / twin.wheel_angles[0]
+    # Counts scale by r / (r - N / k). Each drive wheel carries between a quarter and a half
+    # of the 142 kg chair's weight (casters take the rest).
+    weight = 142.0 * 9.81
+    low, high = (0.15 / (0.15 - share * weight / stiffness) for share in (0.25, 0.5))
+    assert low < ratio < high
+
+
+def test_realistic_speed_error_reads_high_only_above_its_onset():
+    errors = replace(ENCODER_PRESETS["ideal"], **_speed_fields(ENCODER_PRESETS["realistic"]))
+    for wheel_rpm, gain in ((30.0, 0.0), (100.0, 0.02)):
+        w = wheel_rpm * 2 * math.pi / 60
+        twin, samples = stand_run(errors, w, w)
+        _, left, _ = window_speeds(samples[-100:], twin.nominal_geometry, 0.5)
+        assert rpm(left.mean()) == pytest.approx(rpm(twin.wheel_speeds[0]) * (1 + gain), abs=0.1)
+
+
+def _speed_fields(errors):
+    names = ("speed_error_knots_rad_s", "left_speed_error", "right_speed_error")
+    return {n: getattr(errors, n) for n in names}
+
+
+def test_paper_chair_tachometer_sweep_reproduces_table_1_within_1_rpm():
+    table = table1_tachometer_rpm()
+    twin = ChairTwin(STAND, encoder_errors=ENCODER_PRESETS["paper-chair"])
+    for tach, right_rpm, left_rpm in zip(
+        table.tachometer_rpm, table.right_encoder_rpm, table.left_encoder_rpm, strict=True
+    ):
+        w = tach * 2 * math.pi / 60
+        twin.command_wheels(w, w)
+        run(twin, 2.0)
+        samples = run(twin, 1.0)
+        # The tachometer reads the true wheel speed; the microcontroller reports counts over
+        # short windows (0.2 s here) converted to rpm.
+        assert rpm(twin.wheel_speeds[0]) == pytest.approx(tach, abs=0.1)
+        _, left, right = window_speeds(samples, twin.nominal_geometry, 0.2)
+        assert abs(rpm(right.mean()) - right_rpm) < 1.0, tach
+        assert abs(rpm(left.mean()) - left_rpm) < 1.0, tach
+
+
+def test_paper_chair_straight_driving_reproduces_table_2_within_003_rad_s():
+    right_table, left_table = table2_wheel_speed_rad_s()
+    twin = ChairTwin(encoder_errors=ENCODER_PRESETS["paper-chair"])
+    for right_w, left_w in zip(right_table, left_table, strict=True):
+        # Driving straight at the row's mean wheel speed; the encoders' reading is compared.
+        twin.command_twist((right_w + left_w) / 2 * 0.15, 0.0)
+        run(twin, 1.5)
+        samples = run(twin, 1.0)
+        _, left, right = window_speeds(samples, twin.nominal_geometry, 0.2)
+        assert abs(twin.truth().omega) < 1e-3  # the chair really drives straight
+        assert abs((right - left).mean() - (right_w - left_w)) < 0.03

@@ -1,0 +1,141 @@
+import math
+
+import mujoco
+import numpy as np
+import pytest
+from twin_helpers import MOTOR_K, MOTOR_R, run
+
+from odometry.errors import ConfigError
+from wheelchair_sim.encoders import ENCODER_PRESETS, EncoderErrors
+from wheelchair_sim.model import Bump, ChairVariant, FloorPatch, build_model, build_spec
+from wheelchair_sim.paths import models_dir
+from wheelchair_sim.twin import ChairLimits, ChairTwin
+
+MODEL_DIR = models_dir() / "wheelchair"
+
+
+def test_model_folder_has_its_files():
+    for name in ("wheelchair.xml", "scene.xml", "README.md", "LICENSE", "CHANGELOG.md"):
+        assert (MODEL_DIR / name).is_file(), name
+
+
+def test_empty_chair_weighs_the_papers_62_kg():
+    model = build_model(ChairVariant(occupant_mass_kg=0.0))
+    # The paper: "The combined mass of the wheelchair amounts to 62 kg" (hub motors included).
+    assert model.body_subtreemass[model.body("chassis").id] == pytest.approx(62.0, abs=1e-9)
+    # Each hub motor weighs 2.9 kg (paper); it is the hub geom of each drive wheel.
+    assert model.geom("left_hub").id >= 0
+    hub = [model.geom(f"{s}_hub") for s in ("left", "right")]
+    for geom in hub:
+        body = model.body(geom.bodyid[0])
+        assert body.name.endswith("_wheel")
+    loaded = build_model(ChairVariant(occupant_mass_kg=80.0))
+    assert loaded.body_subtreemass[loaded.body("chassis").id] == pytest.approx(142.0, abs=1e-9)
+
+
+def test_motor_constants_follow_from_the_papers_ratings():
+    model = build_model()
+    motor = model.actuator("left_motor").id
+    # dcmotor gainprm holds [R, K, ...]; K = 24 V / 14.66 rad/s, R = K (24 - K 11.1) / 13.5.
+    assert model.actuator_gainprm[motor, 1] == pytest.approx(MOTOR_K, rel=1e-3)
+    assert model.actuator_gainprm[motor, 0] == pytest.approx(MOTOR_R, rel=1e-3)
+    assert model.actuator_forcerange[motor, 1] == pytest.approx(30.0)
+
+
+def test_wheel_variants_reach_the_model():
+    variant = ChairVariant(
+        left_wheel_diameter_m=0.303, right_wheel_diameter_m=0.299, tyre_width_m=0.03
+    )
+    model = build_model(variant)
+    assert model.geom("left_tyre").size[0] == pytest.approx(0.1515)
+    assert model.geom("right_tyre").size[0] == pytest.approx(0.1495)
+    assert model.geom("left_tyre").size[1] == pytest.approx(0.015)  # half the contact width
+    # Wheel separation: the tyre mid-planes sit +-b/2 from the chassis centre line.
+    wide = build_model(ChairVariant(wheel_separation_m=0.6))
+    assert wide.body("left_wheel").pos[1] - wide.body("right_wheel").pos[1] == pytest.approx(0.6)
+
+
+def test_slope_tilts_gravity_by_the_slope_angle():
+    slope = math.atan(1 / 12)
+    g = build_model(ChairVariant(slope_rad=slope)).opt.gravity
+    assert math.atan2(-g[0], -g[2]) == pytest.approx(slope)
+    assert np.linalg.norm(g) == pytest.approx(9.81)
+
+
+def test_spec_round_trips_to_xml():
+    spec = build_spec(ChairVariant(patches=(FloorPatch(1, 2, -1, 1, 0.1),), bumps=(Bump(3, 0.02),)))
+    xml = spec.to_xml()
+    assert "patch_0" in xml and "bump_0" in xml
+    assert mujoco.MjModel.from_xml_string(xml).ngeom == spec.compile().ngeom
+
+
+@pytest.mark.parametrize(
+    ("make", "name"),
+    [
+        (lambda: ChairVariant(occupant_mass_kg=-1.0), "occupant_mass_kg"),
+        (lambda: ChairVariant(left_wheel_diameter_m=0.0), "left_wheel_diameter_m"),
+        (lambda: ChairVariant(right_wheel_diameter_m=float("nan")), "right_wheel_diameter_m"),
+        (lambda: ChairVariant(floor_friction=-0.1), "floor_friction"),
+        (lambda: ChairVariant(tyre_width_m=0.0), "tyre_width_m"),
+        (lambda: ChairVariant(slope_rad=1.0), "slope_rad"),
+        (lambda: ChairVariant(wheel_separation_m=0.0), "wheel_separation_m"),
+        (lambda: ChairVariant(on_stand="yes"), "on_stand"),
+        (lambda: ChairVariant(occupant_com_m=(0.1, 0.0)), "occupant_com_m"),
+        (lambda: FloorPatch(0, 1, 0, 1, friction=-1.0), "friction"),
+        (lambda: FloorPatch(1, 0, 0, 1, friction=0.5), "x_max_m"),
+        (lambda: Bump(1.0, height_m=0.0), "height_m"),
+        (lambda: Bump(1.0, 0.02, shape="ramp"), "shape"),
+        (lambda: EncoderErrors(dropped_frame_prob=1.5), "dropped_frame_prob"),
+        (lambda: EncoderErrors(sample_period_s=0.0), "sample_period_s"),
+        (lambda: EncoderErrors(backlash_rad=-0.01), "backlash_rad"),
+        (lambda: EncoderErrors(speed_error_knots_rad_s=(1.0,)), "left_speed_error"),
+        (lambda: ChairLimits(max_accel_m_s2=0.0), "max_accel_m_s2"),
+        (lambda: ChairTwin(control_dt=0.003), "control_dt"),
+    ],
+)
+def test_impossible_values_raise_config_error_naming_the_parameter(make, name):
+    with pytest.raises(ConfigError, match=name):
+        make()
+
+
+SCENE_VARIANTS = {
+    "flat": ChairVariant(),
+    "empty": ChairVariant(occupant_mass_kg=0.0),
+    "heavy": ChairVariant(occupant_mass_kg=150.0, occupant_com_m=(0.1, 0.05, 0.5)),
+    "stand": ChairVariant(on_stand=True),
+    "ice_patch": ChairVariant(patches=(FloorPatch(0.3, 4.0, -4.0, 4.0, 0.08),)),
+    "bumps": ChairVariant(bumps=(Bump(0.8, 0.02), Bump(2.0, 0.03, 0.3, "round"))),
+    "rough": ChairVariant(roughness_m=0.004),
+    "ramp": ChairVariant(slope_rad=math.atan(1 / 12)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(SCENE_VARIANTS))
+def test_every_variant_survives_20_s_of_random_commands(name):
+    twin = ChairTwin(SCENE_VARIANTS[name], encoder_errors=ENCODER_PRESETS["realistic"], seed=3)
+    rng = np.random.default_rng(7)
+    samples = []
+    for _ in range(40):  # a new command every 0.5 s, 20 s in all
+        twin.command_twist(rng.uniform(-0.6, 1.2), rng.uniform(-1.6, 1.6))
+        samples += run(twin, 0.5)
+    assert twin.time == pytest.approx(20.0)
+    assert not twin.data.warning.number.any(), twin.data.warning.number
+    assert np.isfinite(twin.data.qpos).all() and np.isfinite(twin.data.qvel).all()
+    assert not twin.tipped
+    t = np.array([s.t for s in samples])
+    assert (np.diff(t) > 0).all()
+
+
+@pytest.mark.parametrize("path", sorted(MODEL_DIR.glob("scene*.xml")), ids=lambda p: p.name)
+def test_every_scene_file_steps_with_random_controls_without_warnings(path):
+    model = mujoco.MjModel.from_xml_path(str(path))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    rng = np.random.default_rng(0)
+    # Inputs per motor: speed setpoint within the no-load speed, torque feedforward within 30 N m.
+    high = np.tile([14.66, 30.0], model.nu // 2)
+    for _ in range(40):  # 20 s in 0.5 s segments
+        data.ctrl[:] = rng.uniform(-high, high)
+        mujoco.mj_step(model, data, nstep=250)
+    assert not data.warning.number.any(), data.warning.number
+    assert np.isfinite(data.qpos).all()

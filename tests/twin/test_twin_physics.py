@@ -1,0 +1,208 @@
+import math
+
+import numpy as np
+import pytest
+from twin_helpers import (
+    MAX_TORQUE_NM,
+    NO_LOAD_RAD_S,
+    RATED_RAD_S,
+    WHEEL_RADIUS_M,
+    G,
+    motor_speed_at_load,
+    run,
+)
+
+from odometry.kinematics import forward
+from wheelchair_sim.model import ChairVariant
+from wheelchair_sim.twin import ChairLimits, ChairTwin
+
+# Drag the README puts on each drive wheel: bearing 0.2 N m plus viscous 0.01 N m s/rad.
+BEARING_NM = 0.2
+DAMPING = 0.01
+CHAIR_AND_OCCUPANT_KG = 62.0 + 80.0
+
+
+def com_x(twin: ChairTwin) -> float:
+    """x of the whole chair's centre of mass [m] (mass-weighted body COMs)."""
+    m, d = twin.model, twin.data
+    return float(m.body_mass @ d.xipos[:, 0] / m.body_mass.sum())
+
+
+def test_free_wheel_speed_on_the_stand_is_the_motor_law_no_load_speed():
+    twin = ChairTwin(ChairVariant(on_stand=True))
+    twin.command_wheels(2 * NO_LOAD_RAD_S, 2 * NO_LOAD_RAD_S)
+    run(twin, 3.0)
+    # Wheels in the air: the only load is the bearing, so the motor runs at the speed where
+    # (K/R)(24 - K w) = 0.2 + 0.01 w: 14.57 rad/s = 139.1 rpm, above Table I's 137 rpm.
+    expected = motor_speed_at_load(BEARING_NM, DAMPING)
+    left, right = twin.wheel_speeds
+    assert left == pytest.approx(expected, rel=2e-3)
+    assert right == pytest.approx(expected, rel=2e-3)
+    assert expected * 60 / (2 * math.pi) > 137.0
+
+
+def test_top_speed_on_flat_ground_with_80_kg_is_the_motor_law_at_rolling_load(nominal_twin):
+    twin = nominal_twin
+    twin.reset()
+    twin.command_wheels(2 * NO_LOAD_RAD_S, 2 * NO_LOAD_RAD_S)
+    run(twin, 4.0)
+    # Rolling resistance 0.015 (drive) to 0.02 (caster) of the 142 kg weight plus the bearings
+    # of four wheels, shared by two drive wheels of 0.15 m: 1.8 to 2.3 N m per wheel, so the
+    # motors run at 14.02 to 14.16 rad/s: between the rated 106 rpm (rated torque 13.5 N m is
+    # six times this load) and the 140 rpm no-load speed.
+    weight = CHAIR_AND_OCCUPANT_KG * G
+    bearings = 2 * BEARING_NM / WHEEL_RADIUS_M + 2 * 0.005 / 0.075
+    loads = [(crr * weight + bearings) * WHEEL_RADIUS_M / 2 for crr in (0.015, 0.02)]
+    slow, fast = (motor_speed_at_load(tau, DAMPING) for tau in reversed(loads))
+    speed = np.mean(twin.wheel_speeds)
+    assert slow * 0.995 < speed < fast * 1.005
+    assert RATED_RAD_S < speed < NO_LOAD_RAD_S
+    assert twin.truth().v == pytest.approx(speed * WHEEL_RADIUS_M, rel=0.01)
+
+
+def test_acceleration_follows_the_ramp_and_is_bounded_by_two_30_nm_motors():
+    twin = ChairTwin()
+    twin.command_twist(1.2, 0.0)
+    speeds = []
+    for _ in range(75):
+        twin.step()
+        speeds.append(twin.truth().v)
+    v = np.array(speeds)
+    # The controller ramps each wheel at 1 m/s^2 (rim speed): from 0.2 to 0.8 m/s the chair
+    # follows the ramp's slope.
+    t = np.arange(1, 76) * twin.control_dt
+    i0, i1 = np.searchsorted(v, 0.2), np.searchsorted(v, 0.8)
+    assert (v[i1] - v[i0]) / (t[i1] - t[i0]) == pytest.approx(1.0, rel=0.05)
+
+    hard = ChairTwin(limits=ChairLimits(max_accel_m_s2=20.0))
+    hard.command_twist(1.2, 0.0)
+    xs = []
+    for _ in range(40):
+        hard.step()
+        xs.append(com_x(hard))
+    com_v = np.diff(xs) / hard.control_dt
+    com_a = (com_v[5:] - com_v[:-5]) / (5 * hard.control_dt)
+    # Newton on the centre of mass: at most 2 x 30 N m / 0.15 m = 400 N less 21 N of rolling
+    # resistance, over 142 kg: 2.67 m/s^2 (wheel inertia only lowers it).
+    bound = (2 * MAX_TORQUE_NM / WHEEL_RADIUS_M - 0.015 * CHAIR_AND_OCCUPANT_KG * G) / (
+        CHAIR_AND_OCCUPANT_KG
+    )
+    assert com_a.max() < bound * 1.03
+    assert com_a.max() > 0.8 * bound  # the torque limit, not the ramp, is what binds here
+    assert not hard.tipped
+
+
+def test_gradeability_is_bounded_by_two_30_nm_motors():
+    # Steepest climbable slope: 2 tau / r = m g (sin a + Crr cos a) + bearings, about 15.5 deg.
+    weight = CHAIR_AND_OCCUPANT_KG * G
+    drive = 2 * MAX_TORQUE_NM / WHEEL_RADIUS_M - 2 * BEARING_NM / WHEEL_RADIUS_M
+    crr = 0.0175
+    steepest = math.asin(drive / weight / math.hypot(1, crr)) - math.atan(crr)
+    for slope, climbs in (
+        (steepest - math.radians(2.5), True),
+        (steepest + math.radians(2.5), False),
+    ):
+        twin = ChairTwin(ChairVariant(slope_rad=slope))
+        twin.command_wheels(NO_LOAD_RAD_S, NO_LOAD_RAD_S)
+        run(twin, 4.0)
+        x = twin.truth().x
+        assert (x > 1.0) if climbs else (x < 0.0), (math.degrees(slope), x)
+        assert not twin.tipped
+
+
+def test_brake_holds_the_chair_on_a_1_in_12_ramp_within_5_mm_over_30_s():
+    twin = ChairTwin(ChairVariant(slope_rad=math.atan(1 / 12)))
+    twin.command_twist(0.5, 0.0)
+    run(twin, 2.0)
+    twin.command_twist(0.0, 0.0)
+    run(twin, 2.0)  # ramp down, stop, brake
+    assert twin.brake_engaged
+    start = twin.truth()
+    run(twin, 30.0)
+    end = twin.truth()
+    assert math.hypot(end.x - start.x, end.y - start.y) < 0.005
+    assert twin.brake_engaged
+
+
+def test_brake_releases_to_drive_and_engages_when_stopped(nominal_twin):
+    twin = nominal_twin
+    twin.reset()
+    assert twin.brake_engaged
+    twin.command_twist(0.3, 0.0)
+    run(twin, 0.1)
+    assert not twin.brake_engaged
+    twin.command_twist(0.0, 0.0)
+    run(twin, 0.1)
+    assert not twin.brake_engaged  # still rolling to a stop
+    run(twin, 1.5)
+    assert twin.brake_engaged
+
+
+def test_straight_driving_keeps_heading_and_has_no_sideways_drift(nominal_twin):
+    twin = nominal_twin
+    twin.reset()
+    twin.command_twist(1.0, 0.0)
+    run(twin, 6.0)
+    truth = twin.truth()
+    # A symmetric chair on a flat floor: the exact answer is y = 0, heading = 0.
+    assert truth.x > 5.0
+    assert abs(truth.y) < 1e-3
+    assert abs(truth.heading) < 1e-4
+
+
+def test_wheel_diameter_mismatch_curves_the_path_as_the_kinematics_predict():
+    twin = ChairTwin(ChairVariant(left_wheel_diameter_m=0.303))
+    twin.command_twist(1.0, 0.0)
+    run(twin, 5.0)
+    # The controller drives both wheels at the same speed (it believes 0.15 m radii); the
+    # bigger left wheel covers 1% more ground: heading = (thetaR rR - thetaL rL) / b, within
+    # the few percent the tyre scrub takes off any turn.
+    g = twin.geometry
+    left, right = twin.wheel_angles
+    _, dtheta = forward(left, right, g.left_radius_m, g.right_radius_m, g.separation_m)
+    assert twin.truth().heading == pytest.approx(dtheta, rel=0.05)
+    assert dtheta < -0.05  # clockwise, measurably
+
+
+def turn_90_degrees(twin: ChairTwin) -> float:
+    """Spin in place until the chair has turned 90 degrees; its yaw over the wheels' yaw."""
+    twin.command_twist(0.0, math.pi / 2)
+    while twin.truth().heading < math.pi / 2:
+        twin.step()
+    left, right = twin.wheel_angles
+    g = twin.geometry
+    _, encoder_yaw = forward(left, right, g.left_radius_m, g.right_radius_m, g.separation_m)
+    return twin.truth().heading / encoder_yaw
+
+
+def test_in_place_turn_stays_in_place_and_scrubs_with_tyre_width():
+    ratios = {}
+    for width in (0.001, 0.02, 0.04):
+        twin = ChairTwin(ChairVariant(tyre_width_m=width))
+        ratios[width] = turn_90_degrees(twin)
+        truth = twin.truth()
+        # Both wheels turn opposite at the same speed about the axle midpoint: base_link stays
+        # put, up to the centimetres the casters' drag pushes it while they swing round.
+        assert math.hypot(truth.x, truth.y) < 0.04
+    # A knife-edge tyre rolls without scrub: the wheel kinematics hold, up to the casters' push.
+    assert ratios[0.001] == pytest.approx(1.0, abs=0.02)
+    # Wider contacts scrub: the chair turns less than its wheels say.
+    assert 0.85 < ratios[0.02] < 0.99
+    assert ratios[0.04] < ratios[0.02]
+
+
+def test_slip_rises_on_a_low_friction_floor_under_hard_acceleration():
+    slips = {}
+    for mu in (0.8, 0.08):
+        twin = ChairTwin(ChairVariant(floor_friction=mu), limits=ChairLimits(max_accel_m_s2=20.0))
+        twin.command_twist(1.2, 0.0)
+        x0 = com_x(twin)
+        run(twin, 0.5)
+        rim = np.mean(twin.wheel_angles) * WHEEL_RADIUS_M
+        slips[mu] = 1.0 - twin.truth().x / rim
+        if mu < 0.1:
+            # Traction is at most mu x weight: the centre of mass gains at most mu g t^2 / 2.
+            assert com_x(twin) - x0 < mu * G * 0.5**2 / 2 * 1.05
+            assert max(twin.slip_ratios) > 0.3
+    assert abs(slips[0.8]) < 0.02
+    assert slips[0.08] > 0.5
