@@ -162,6 +162,8 @@ def _square(seed: int, jobs: int, overrides: dict) -> dict:
             paper_prof, heading_gain=HeadingGain(paper_prof.heading_gain.gain * PI_LOSS_GAIN)
         ),
         "default": load_profile("default"),
+        # The project's own calibration beside the paper's: default plus the Table I rpm map.
+        "default+rpm": dataclasses.replace(load_profile("default"), rpm_map=paper_prof.rpm_map),
     }
     end = paper.odometry_xy_m[-1] - paper.actual_xy_m[-1]
     out: dict[str, Any] = {
@@ -232,3 +234,93 @@ def run_paper(
             progress(key)
         report[key] = step()
     return report
+
+
+def _pct(value: float, reference: float) -> str:
+    return f"{100.0 * (value - reference) / reference:+.1f} %"
+
+
+def differences(report: dict) -> list[str]:
+    """Where the twin and the paper differ and why, one sentence group per experiment."""
+    notes = []
+    t1 = report["table1"]
+    d1 = max(abs(r[f"twin_{s}_rpm"] - r[f"paper_{s}_rpm"]) for r in t1 for s in ("right", "left"))
+    notes.append(
+        f"Table I: the twin's encoder rpm is within {d1:.1f} rpm of the paper's at every speed. "
+        "That is by construction: the paper-chair preset's scale errors are derived from "
+        "Table I, so this checks the encoder model, it predicts nothing."
+    )
+    t2 = report["table2"]
+    d2 = max(
+        abs(r[f"twin_{s}_rad_s"] - r[f"paper_{s}_rad_s"]) for r in t2 for s in ("right", "left")
+    )
+    notes.append(
+        f"Table II: within {d2:.2f} rad/s of the paper's; the preset's left/right mismatch is "
+        "derived from Table II, so again by construction. The twin measures counts over 3 s of "
+        "each run; the paper's single readings also carry its speed sampling."
+    )
+    tr = report["turns"]
+    hyp, paper, truth = tr["hypotheses"], tr["paper"], tr["truth"]
+    near = [k for k in ("a", "b", "a+b") if hyp[k]["lands_near_paper"]]
+    verdict = (
+        "none of them lands near the paper's"
+        if not near
+        else "lands near the paper's: " + ", ".join(f"({k})" for k in near)
+    )
+    notes.append(
+        f"Turn trials: a true {truth['mean_deg']:.1f} deg turn is estimated as "
+        f"{hyp['none']['mean_deg']:.1f} deg with counts integrated; the paper's raw mean is "
+        f"{paper['mean_deg']:.0f} deg (range {paper['min_deg']:.0f}-{paper['max_deg']:.0f}). "
+        f"(a) speed sampling alone gives {hyp['a']['mean_deg']:.1f} deg "
+        f"(range {hyp['a']['min_deg']:.1f}-{hyp['a']['max_deg']:.1f}): scatter, no factor 3. "
+        f"(b) the pi loss gives {hyp['b']['mean_deg']:.1f} deg, (a)+(b) "
+        f"{hyp['a+b']['mean_deg']:.1f} deg (range {hyp['a+b']['min_deg']:.1f}-"
+        f"{hyp['a+b']['max_deg']:.1f}). Mean within two standard errors: {verdict}."
+    )
+    if hyp["a+b"]["std_deg"] < paper["std_deg"]:
+        notes.append(
+            f"The paper's scatter (std {paper['std_deg']:.1f} deg) is larger than speed sampling "
+            f"gives in the twin (std {hyp['a+b']['std_deg']:.1f} deg with (a)+(b)): the rest "
+            "would come from how each turn was driven and read, which the scenario holds fixed "
+            "(the same closed-loop turn, only its start time varies)."
+        )
+    after = tr["paper_profile_after_gain"]
+    notes.append(
+        f"Heading gain: the paper fits 90/{paper['mean_deg']:.0f} = {paper['heading_gain']:.2f}. "
+        f"The same fit on the twin's raw paper-profile turns gives "
+        f"{tr['twin_fitted_gain_paper_profile']:.2f}, because the twin loses no pi; the "
+        f"paper's gain applied to them reads {after['mean_deg']:.0f} deg for a true 90."
+    )
+    sq = report["square"]
+    tw = sq["twin"]
+    notes.append(
+        f"Square, paper profile as shipped: the end is {tw['paper']['end_norm_m']:.2f} m off "
+        f"against the paper's {sq['paper']['end_norm_m']:.2f} m; its gain "
+        f"{tw['paper']['heading_gain']:.2f} over-rotates every corner. With the pi loss of (b) "
+        f"before the gain (net gain {tw['paper+b']['heading_gain']:.3f}), the twin ends "
+        f"({tw['paper+b']['end_dx_m']:+.2f}, {tw['paper+b']['end_dy_m']:+.2f}) m off, "
+        f"{tw['paper+b']['end_norm_m']:.2f} m, against the paper's "
+        f"({sq['paper']['end_dx_m']:+.2f}, {sq['paper']['end_dy_m']:+.2f}) m."
+    )
+    closer = sq["paper"]["end_norm_m"] - tw["default"]["end_norm_m"]
+    notes.append(
+        f"Square, default profile: {tw['default']['end_norm_m']:.2f} m off, "
+        f"{abs(closer):.2f} m {'closer to' if closer > 0 else 'further from'} the start than "
+        "the paper's end."
+    )
+    notes.append(
+        f"Square, default profile with the Table I rpm map: "
+        f"{tw['default+rpm']['end_norm_m']:.2f} m off. Table I corrects the common scale of "
+        "both wheels; the heading on the square also depends on their left/right mismatch "
+        "(Table II) and the tyre scrub in the turns, which that map does not touch."
+    )
+    leg_paper = sq["paper"]["corners"][1]["odometry"][0]
+    leg_twin = tw["paper+b"]["corners"][0]["odometry"][0]
+    notes.append(
+        f"First leg: the paper's odometry reads {leg_paper:.2f} m for 6 m "
+        f"({_pct(leg_paper, 6.0)}), the twin's {leg_twin:.2f} m ({_pct(leg_twin, 6.0)}). The "
+        "twin's wheels roll at their nominal radius without slip; a shortfall like the "
+        "paper's needs an effective wheel radius that much above the nominal 0.15 m, or lost "
+        "counts, which the twin does not model."
+    )
+    return notes
