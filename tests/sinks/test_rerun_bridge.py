@@ -32,7 +32,7 @@ MJCF = """
       <geom type="capsule" size="0.03 0.2" pos="0 0 0.5" euler="1.5707963 0 0"/>
       <geom type="ellipsoid" size="0.1 0.2 0.3"/>
       <geom type="sphere" size="0.04" pos="0.4 0 -0.1"/>
-      <geom type="box" size="1 1 1" group="3"/>
+      <geom type="box" size="1 1 1" rgba="1 0 0 0"/>
       <body name="left wheel" pos="0 0.275 0" euler="-1.5707963 0 0">
         <joint name="left" type="hinge" axis="0 0 1"/>
         <geom type="cylinder" size="0.15 0.02"/>
@@ -169,7 +169,7 @@ def test_static_geoms_in_body_frames(recording):
     path, _ = recording
     (box,) = chunks(path, "world/chair/boxes", static=True)
     b = box.to_record_batch().to_pydict()
-    # Only the visible box: the group-3 collision box (half size 1 m) is not drawn.
+    # Only the visible box: the transparent one (half size 1 m) is not drawn.
     assert b["Boxes3D:half_sizes"][0] == [pytest.approx([0.3, 0.25, 0.05])]
     assert b["Boxes3D:centers"][0] == [pytest.approx([0.1, 0.0, 0.2])]
     (cap,) = chunks(path, "world/chair/capsules", static=True)
@@ -262,3 +262,35 @@ def test_rerun_off_writes_nothing(tmp_path, monkeypatch):
     assert not rerun_bridge.recording_enabled()
     assert rerun_bridge.write_recording(tmp_path / "x.rrd", result=None) is None
     assert not (tmp_path / "x.rrd").exists()
+
+
+def test_write_recording_end_to_end(tmp_path):
+    """A real run through the runner and the real chair model (H4's `run` calls this)."""
+    pytest.importorskip("wheelchair_sim.runner")
+    from wheelchair_sim.runner import run_scenario
+    from wheelchair_sim.scenario import load_scenario
+
+    scenario = load_scenario("turn-90", {"trials": 1})
+    result = run_scenario(scenario, profile="default", trials=1, jobs=1)
+    path = rerun_bridge.write_recording(tmp_path / "turn.rrd", result)
+    assert path == tmp_path / "turn.rrd"
+    (trial,) = result.trials
+    reader = RrdReader(path)
+    assert len(reader.blueprints()) == 1
+    assert reader.recordings()[0].recording_id == f"turn-90-default-trial0-seed{trial.seed}"
+    t, translation = column(path, "world/chair", "Transform3D:translation")
+    np.testing.assert_allclose(t, trial.truth.t, atol=1e-9)
+    xyz = np.array([v[0] for v in translation])
+    np.testing.assert_allclose(xyz, trial.body_pose[:, :3], atol=1e-6)
+    # Both drive wheels are drawn and turn: an in-place left turn spins them opposite ways,
+    # so their final spin quaternions differ.
+    wheels = [e for e in {c.entity_path for c in RrdReader(path).stream()} if "wheel" in e]
+    assert any(e.endswith("left_wheel/cylinders") for e in wheels)
+    assert any(e.endswith("right_wheel/cylinders") for e in wheels)
+    _, ql = column(path, "world/chair/left_wheel", "Transform3D:quaternion")
+    _, qr = column(path, "world/chair/right_wheel", "Transform3D:quaternion")
+    assert not np.allclose(ql[-1][0], qr[-1][0], atol=1e-3)
+    # The heading error series is the estimate against truth: at the end of an in-place turn
+    # it is the metrics' heading error.
+    _, heading = scalars(path, "errors/heading_deg")
+    assert heading[-1] == pytest.approx(trial.metrics["heading_error_deg"], abs=1e-6)

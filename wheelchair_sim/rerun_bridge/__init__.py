@@ -62,6 +62,7 @@ __all__ = [
     "log_trial",
     "open_live",
     "recording_enabled",
+    "send",
     "write_recording",
     "write_trial",
 ]

@@ -15,8 +15,6 @@ from wheelchair_sim.rerun_bridge._common import send
 # MuJoCo geom type codes (mjtGeom) -> how each is drawn.
 _PLANE, _SPHERE, _CAPSULE, _ELLIPSOID, _CYLINDER, _BOX = 0, 2, 3, 4, 5, 6
 _FREE, _HINGE, _TRN_JOINT = 0, 3, 0
-# Geom groups 0-2 are what MuJoCo's viewer shows by default; 3+ hold collision-only duplicates.
-_MAX_VISIBLE_GROUP = 2
 # Entity name of each drawn geom type, one entity per type and body.
 _TYPE_NAMES = {
     _PLANE: "planes",
@@ -130,11 +128,9 @@ def log_chair(rec: Any, model: Any, t: np.ndarray, body_pose: np.ndarray) -> Non
     import rerun as rr
 
     root, paths = _chair_bodies(model)
-    visible = [
-        g
-        for g in range(model.ngeom)
-        if model.geom_group[g] <= _MAX_VISIBLE_GROUP and model.geom_rgba[g, 3] > 0
-    ]
+    # Every geom that is not transparent: the chair's tyres and casters are collision geoms
+    # (group 3) with no visual twin, and they are what shows the wheels turning.
+    visible = [g for g in range(model.ngeom) if _geom_rgba(model, g)[3] > 0]
     for body, entity in paths.items():
         if body != root:
             rec.log(
@@ -170,7 +166,7 @@ def log_wheel_spin(rec: Any, model: Any, t: np.ndarray, wheel_speeds: np.ndarray
 
     _, paths = _chair_bodies(model)
     wheels = []
-    for a in range(model.nu):
+    for a in range(model.actuator_trnid.shape[0]):
         joint = int(model.actuator_trnid[a, 0])
         driven = model.actuator_trntype[a] == _TRN_JOINT and model.jnt_type[joint] == _HINGE
         if driven and int(model.jnt_bodyid[joint]) in paths:
