@@ -86,6 +86,10 @@ class ChairVariant:
     on_stand: bool = False
 
     def __post_init__(self) -> None:
+        # Scenario files give lists and tables: accept them as tuples and records.
+        object.__setattr__(self, "occupant_com_m", _floats("occupant_com_m", self.occupant_com_m))
+        object.__setattr__(self, "patches", _records("patches", self.patches, FloorPatch))
+        object.__setattr__(self, "bumps", _records("bumps", self.bumps, Bump))
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, float | int) and not isinstance(value, bool):
@@ -109,12 +113,6 @@ class ChairVariant:
         _within("roughness_m", self.roughness_m, 0.0, 0.03)
         if not isinstance(self.on_stand, bool):
             raise ConfigError(f"variant.on_stand must be true or false, got {self.on_stand!r}")
-        for i, patch in enumerate(self.patches):
-            if not isinstance(patch, FloorPatch):
-                raise ConfigError(f"variant.patches[{i}] must be a FloorPatch, got {patch!r}")
-        for i, bump in enumerate(self.bumps):
-            if not isinstance(bump, Bump):
-                raise ConfigError(f"variant.bumps[{i}] must be a Bump, got {bump!r}")
 
     @property
     def left_radius_m(self) -> float:
@@ -125,6 +123,30 @@ class ChairVariant:
     def right_radius_m(self) -> float:
         """True right drive-wheel radius [m]."""
         return self.right_wheel_diameter_m / 2.0
+
+
+def _floats(name: str, value: object) -> tuple:
+    if not isinstance(value, list | tuple):
+        raise ConfigError(f"variant.{name} must be a list of numbers, got {value!r}")
+    if any(isinstance(v, bool) or not isinstance(v, int | float) for v in value):
+        raise ConfigError(f"variant.{name} must be a list of numbers, got {value!r}")
+    return tuple(float(v) for v in value)
+
+
+def _records(name: str, value: object, kind: type) -> tuple:
+    if not isinstance(value, list | tuple):
+        raise ConfigError(f"variant.{name} must be a list, got {value!r}")
+    out = []
+    for i, item in enumerate(value):
+        if isinstance(item, dict):
+            try:
+                item = kind(**item)
+            except TypeError as exc:
+                raise ConfigError(f"variant.{name}[{i}]: {exc}") from None
+        if not isinstance(item, kind):
+            raise ConfigError(f"variant.{name}[{i}] must be a {kind.__name__}, got {item!r}")
+        out.append(item)
+    return tuple(out)
 
 
 def _finite(name: str, value: float) -> None:

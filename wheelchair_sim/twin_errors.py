@@ -54,6 +54,9 @@ class EncoderErrors:
     right_speed_error: tuple[float, ...] = field(default_factory=tuple)
 
     def __post_init__(self) -> None:
+        for name in ("speed_error_knots_rad_s", "left_speed_error", "right_speed_error"):
+            if isinstance(getattr(self, name), list):  # scenario files give lists
+                object.__setattr__(self, name, tuple(getattr(self, name)))
         for f in fields(self):
             value = getattr(self, f.name)
             values = value if isinstance(value, tuple) else (value,)

@@ -139,3 +139,20 @@ def test_every_scene_file_steps_with_random_controls_without_warnings(path):
         mujoco.mj_step(model, data, nstep=250)
     assert not data.warning.number.any(), data.warning.number
     assert np.isfinite(data.qpos).all()
+
+
+def test_variant_accepts_scenario_style_lists_and_tables():
+    variant = ChairVariant(
+        occupant_com_m=[0.1, 0.0, 0.5],
+        patches=[{"x_min_m": 0, "x_max_m": 1, "y_min_m": -1, "y_max_m": 1, "friction": 0.1}],
+        bumps=[{"x_m": 2.0, "height_m": 0.02}],
+    )
+    assert variant.occupant_com_m == (0.1, 0.0, 0.5)
+    assert variant.patches == (FloorPatch(0, 1, -1, 1, 0.1),)
+    assert variant.bumps == (Bump(2.0, 0.02),)
+    with pytest.raises(ConfigError, match=r"bumps\[0\]"):
+        ChairVariant(bumps=[{"x_m": 2.0, "height": 0.02}])
+    errors = EncoderErrors(
+        speed_error_knots_rad_s=[1.0], left_speed_error=[0.0], right_speed_error=[0.01]
+    )
+    assert errors.right_speed_error == (0.01,)
