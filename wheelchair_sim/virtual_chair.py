@@ -221,10 +221,19 @@ class VirtualChair:
             os.close(fd)
         return int.from_bytes(buf, sys.byteorder)
 
-    def _drain(self, timeout_s: float = 2.0) -> None:
-        """Fast mode: let the reader catch up, so an unplug cuts the line, not a backlog."""
+    def _drain(self, timeout_s: float = 2.0, quiet_s: float = 0.05) -> None:
+        """Fast mode: let the reader catch up, so an unplug cuts the line, not a backlog.
+
+        The count of unread bytes misses bytes the kernel has not yet moved from the pty's
+        flip buffer to the reader's queue, so it must stay at zero for ``quiet_s`` [s].
+        """
         deadline = time.monotonic() + timeout_s
-        while self.unread_bytes() and time.monotonic() < deadline and not self._stop.is_set():
+        quiet_since = time.monotonic()
+        while time.monotonic() < deadline and not self._stop.is_set():
+            if self.unread_bytes():
+                quiet_since = time.monotonic()
+            elif time.monotonic() - quiet_since >= quiet_s:
+                return
             time.sleep(0.005)
 
     def close(self) -> None:
@@ -252,6 +261,8 @@ class VirtualChair:
                 return True
             if not self._wait_writable():
                 return False
+            # Give the reader's open() time to finish: pyserial flushes its input at the end.
+            self._stop.wait(0.05)
         view = memoryview(data)
         while view:
             try:

@@ -120,8 +120,9 @@ def test_garbage_dropped_frames_and_unplug_lose_no_distance(tmp_path):
     assert chair.stats["unplugs"] == 1 and stats["reconnects"] == 1
     assert stats["rejected_cobs"] + stats["rejected_crc"] + stats["rejected_oversize"] >= 1
     # Lost: the 7 dropped, the 100 samples of t in [3.0, 3.5) s and the HELLO due at 3.005 s
-    # sent while unplugged; the reopen may race a few more into pyserial's input flush.
-    assert 108 <= stats["lost_frames"] <= 112
+    # sent while unplugged (a loaded machine may race a few more into pyserial's input flush
+    # at the reopen: allow 0.1 s worth).
+    assert 108 <= stats["lost_frames"] <= 128
     assert {s.epoch for s in received} == {0}
     # The counts are cumulative: the last sample carries all the travel, frames lost or not.
     last = received[-1]

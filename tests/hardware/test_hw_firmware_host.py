@@ -1,0 +1,122 @@
+"""The firmware's portable C core, compiled on the host with sanitizers, vs. the Python codec."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from hardware import protocol as proto
+from hardware.link import LinkDecoder
+from hardware.protocol import HelloFrame, SampleFrame, StreamDecoder
+
+FIRMWARE = Path(__file__).resolve().parents[2] / "hardware" / "firmware"
+GOLDEN = FIRMWARE / "test" / "golden_frames.txt"
+CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1", "-g"]
+SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+
+
+@pytest.fixture(scope="module")
+def harness(tmp_path_factory):
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        pytest.skip("gcc is not installed: the firmware's C core cannot be compiled here")
+    exe = tmp_path_factory.mktemp("fw") / "host_harness"
+    sources = [*sorted((FIRMWARE / "core").glob("*.c")), FIRMWARE / "test" / "host_harness.c"]
+    cmd = [gcc, *CFLAGS, *SANITIZE, f"-I{FIRMWARE / 'core'}", *map(str, sources), "-o", str(exe)]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+
+    def run(lines: list[str]) -> list[str]:
+        out = subprocess.run(
+            [str(exe)], input="\n".join(lines) + "\n", capture_output=True, text=True, check=True
+        )
+        assert out.stderr == ""  # a sanitizer report would be here
+        return out.stdout.splitlines()
+
+    return run
+
+
+def golden_rows():
+    rows = []
+    for line in GOLDEN.read_text().splitlines():
+        if line and not line.startswith("#"):
+            kind, *fields, hexframe = line.split()
+            rows.append((kind, [int(f) for f in fields], hexframe))
+    return rows
+
+
+def as_frame(kind, f):
+    if kind == "sample":
+        return SampleFrame(*f)
+    return HelloFrame(f[0], f[1], f[2], f[3], (f[4], f[5], f[6]), *f[7:])
+
+
+def test_golden_frames_python_side():
+    for kind, fields, hexframe in golden_rows():
+        frame = as_frame(kind, fields)
+        assert proto.encode_frame(frame).hex() == hexframe
+        assert StreamDecoder().feed(bytes.fromhex(hexframe)) == [frame]
+
+
+def test_c_encodes_the_golden_frames(harness):
+    rows = golden_rows()
+    out = harness([" ".join([kind, *map(str, f)]) for kind, f, _ in rows])
+    assert out == [hexframe for _, _, hexframe in rows]
+
+
+def test_c_decodes_the_golden_frames(harness):
+    rows = golden_rows()
+    out = harness([f"decode {hexframe}" for _, _, hexframe in rows])
+    assert out == [" ".join([kind, *map(str, f)]) for kind, f, _ in rows]
+
+
+def test_c_rejects_corrupted_frames(harness):
+    good = proto.encode_sample(1, 2, 3, 4)
+    flipped = bytearray(good)
+    flipped[5] ^= 0x10  # a data byte: the CRC catches it
+    out = harness([f"decode {bytes(flipped).hex()}", "decode 000511", "decode 00021100"])
+    # WC_ERR_CRC = -3, WC_ERR_COBS = -1 (code 5 promises 4 bytes), WC_ERR_LENGTH = -2.
+    assert out == ["error -3", "error -1", "error -2"]
+
+
+def test_c_sampler_stream_decodes_and_unwraps_in_python(harness):
+    # 70,000 samples at 200 Hz (350 s): the 16-bit sequence wraps once; the clock starts
+    # 100 s before its 32-bit wrap; the counts start 20,000 below 2**31 and gain 7 per sample.
+    n, period, t0, c0 = 70_000, 5000, 2**32 - 100_000_000, 2**31 - 20_000
+    lines = [f"init 305419896 {period} 1000"]
+    lines += [f"latch {t0 + period * k} {c0 + 7 * k} {-c0 - 3 * k}" for k in range(n)]
+    out = harness(lines)
+    assert out[0] == "ok"
+    link = LinkDecoder()
+    samples = link.feed(bytes.fromhex("".join(out[1:])))
+    stats = link.stats()
+    assert len(samples) == n and stats["epoch"] == 0
+    # HELLO at boot and then once per second of device time: 350 s -> 350 of them.
+    assert stats["hellos"] == 350 and stats["lost_frames"] == 0
+    assert link.unwrapper.boot_id == 305419896
+    assert [s.left_ticks for s in samples[::9999]] == [c0 + 7 * k for k in range(0, n, 9999)]
+    assert [s.right_ticks for s in samples[::9999]] == [-c0 - 3 * k for k in range(0, n, 9999)]
+    assert samples[-1].t == pytest.approx((t0 + period * (n - 1)) / 1e6, abs=1e-9)
+
+
+def test_c_sampler_flags(harness):
+    out = harness(
+        [
+            "init 1 5000 1000",
+            "latch 0 0 0",  # first after boot
+            "latch 5000 10 10",
+            "latch 12600 20 20",  # 7.6 ms after the last: more than 1.5 periods late
+            "latch 17600 2000 20",  # a 1980-count step: beyond the 1000-count limit
+            "dropped",
+            "latch 22600 2010 30",
+        ]
+    )
+    frames = StreamDecoder().feed(bytes.fromhex("".join(x for x in out if x != "ok")))
+    flags = [f.flags for f in frames if isinstance(f, SampleFrame)]
+    assert flags == [
+        proto.FLAG_FIRST_AFTER_BOOT,
+        0,
+        proto.FLAG_SAMPLER_LATE,
+        proto.FLAG_COUNTER_FAULT,
+        proto.FLAG_FRAMES_DROPPED,
+    ]
