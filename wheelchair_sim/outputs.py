@@ -46,6 +46,17 @@ def summary(result: Any) -> dict[str, Any]:
     }
 
 
+def _finite_or_none(value: Any) -> Any:
+    """``value`` with every NaN or infinity replaced by None (JSON has neither)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite_or_none(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite_or_none(v) for v in value]
+    return value
+
+
 def metrics_document(result: Any) -> dict[str, Any]:
     """The content of ``metrics.json``: plain JSON data.
 
@@ -55,7 +66,7 @@ def metrics_document(result: Any) -> dict[str, Any]:
     :func:`wheelchair_sim.trial_metrics.trial_metrics`).
     """
     sc = result.scenario
-    return {
+    doc = {
         "scenario": sc.name,
         "description": sc.description,
         "profile": result.profile_name,
@@ -67,6 +78,7 @@ def metrics_document(result: Any) -> dict[str, Any]:
         "tables": {k: t.to_dict() for k, t in result.tables.items()},
         "trials": [t.metrics for t in result.trials],
     }
+    return _finite_or_none(doc)
 
 
 def write_path_png(path: Path, result: Any) -> Path:
@@ -142,7 +154,7 @@ def write_outputs(result: Any, out: Path, *, plot: bool = True) -> dict[str, Pat
     out.mkdir(parents=True, exist_ok=True)
     files = {"metrics": out / "metrics.json"}
     doc = metrics_document(result)
-    files["metrics"].write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    files["metrics"].write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n", "utf-8")
     for trial in result.trials:
         for role, traj in (("truth", trial.truth), ("estimate", trial.estimate)):
             path = out / f"{role}-trial{trial.trial:03d}.tum"

@@ -127,3 +127,19 @@ def test_calibrate_writes_a_profile_that_run_accepts(tmp_path, capsys):
     assert 0.85 < profile.heading_gain.gain < 1.0
     doc, _ = _run_json(tmp_path / "run", capsys, *SHORT, "--profile", str(profile_path))
     assert doc["profile"] == "chair"
+
+
+def _reject(name):
+    raise ValueError(f"{name} is not JSON")
+
+
+def test_stand_run_is_strict_json(tmp_path, capsys):
+    # On the stand the truth does not move: drift per distance has no value. It must come
+    # out as null, not as NaN (which JSON does not have).
+    steps = "driver.steps=[{rpm = 33.0, duration_s = 2.0, settle_s = 1.0}]"
+    args = ["run", "tachometer-sweep", "--json", "--no-recording", "--out", str(tmp_path)]
+    assert main([*args, "--set", steps]) == 0
+    doc = json.loads(capsys.readouterr().out, parse_constant=_reject)
+    assert doc["trials"][0]["drift_percent"] is None
+    assert doc["tables"]["rpm"]["rows"][0][0] == 33.0
+    json.loads((tmp_path / "metrics.json").read_text(), parse_constant=_reject)

@@ -201,7 +201,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         doc = outputs.metrics_document(result)
         doc["out_dir"] = str(out)
-        print(json.dumps(doc, indent=2))
+        print(json.dumps(doc, indent=2, allow_nan=False))
     else:
         print(outputs.format_report(result))
         tums = sum(1 for p in files.values() if p.suffix == ".tum")
