@@ -164,6 +164,7 @@ class VirtualChair:
                 "dropped_full",
                 "reboots",
                 "unplugs",
+                "unread",
             ),
             0,
         )

@@ -50,7 +50,7 @@ def test_replay_reproduces_a_live_run_exactly(tmp_path, capsys):
         timer.cancel()
         chair.close()
     live_out = capsys.readouterr().out
-    assert "'reconnects': 1" in live_out and "'reboots': 1" in live_out
+    assert "reconnects=1" in live_out and "reboots=1" in live_out
     assert main(["replay", str(log), "--poses", str(tmp_path / "replay.csv")]) == 0
     live, replay = read_poses(tmp_path / "live.csv"), read_poses(tmp_path / "replay.csv")
     # The run crossed an unplug and a reboot: two epochs, hundreds of updates.

@@ -158,3 +158,14 @@ def test_reboot_starts_an_epoch_without_a_pose_jump():
     p = session.estimator.pose
     assert p.x == pytest.approx(x, abs=1e-9) and p.y == pytest.approx(y, abs=1e-9)
     assert p.heading_unwrapped == pytest.approx(th, abs=1e-9)
+
+
+def test_real_time_without_a_reader_sends_into_the_void():
+    # 40 samples 5 ms apart at 4x real time: 50 ms of wall time, and nobody reading.
+    chair = VirtualChair(arc_samples(40), realtime=True, speed=4.0)
+    t0 = time.monotonic()
+    chair.run()
+    chair.close()
+    assert time.monotonic() - t0 >= 39 * 0.005 / 4
+    # 40 SAMPLE frames and the boot HELLO went nowhere, as a UART's do with nothing attached.
+    assert (chair.stats["unread"], chair.stats["frames"], chair.stats["samples"]) == (41, 41, 40)

@@ -176,6 +176,7 @@ def run(args: argparse.Namespace) -> int:
     p = session.estimator.pose
     status.event(
         f"done: {session.updates} pose updates, final x={p.x:.4f} m y={p.y:.4f} m "
-        f"heading={math.degrees(p.heading):.2f} deg; link {source.stats()}"
+        f"heading={math.degrees(p.heading):.2f} deg"
     )
+    status.event("link: " + ", ".join(f"{k}={v}" for k, v in source.stats().items() if v))
     return 1 if source.error is not None else 0
