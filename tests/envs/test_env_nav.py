@@ -24,6 +24,14 @@ def make(**kwargs):
     return gym.make(ENV_ID, **kwargs)
 
 
+def pursue(obs):
+    """Turn towards the goal as odometry sees it; slow down when it is not ahead."""
+    ahead, left = float(obs[8]), float(obs[9])
+    bearing = math.atan2(left, ahead)
+    forward = min(1.0, math.hypot(ahead, left)) * max(0.0, math.cos(bearing)) ** 4
+    return np.clip([forward, 2.0 * bearing], -1, 1).astype(np.float32)
+
+
 def drive(env, action, steps):
     out = None
     for _ in range(steps):
@@ -116,10 +124,7 @@ def test_scripted_policy_reaches_a_goal_3_m_ahead():
     env = make(goal=(3.0, 0.0))
     obs, _ = env.reset(seed=0)
     for _ in range(300):
-        ahead, left = float(obs[8]), float(obs[9])
-        bearing = math.atan2(left, ahead)
-        action = np.array([min(1.0, math.hypot(ahead, left)), 2.0 * bearing], dtype=np.float32)
-        obs, _, terminated, truncated, info = env.step(np.clip(action, -1, 1))
+        obs, _, terminated, truncated, info = env.step(pursue(obs))
         if terminated or truncated:
             break
     assert terminated and not truncated and info["is_success"]
@@ -131,6 +136,49 @@ def test_scripted_policy_reaches_a_goal_3_m_ahead():
     d_ramp = lim.max_forward_m_s * t_ramp / 2
     fastest = t_ramp + (2.7 - d_ramp) / lim.max_forward_m_s
     assert fastest - 0.1 <= info["t"] <= fastest + 1.0
+
+
+def test_the_episode_ends_when_odometry_arrives_and_success_is_judged_on_truth():
+    # Both encoders read 10% high: odometry puts the chair at 1.1 x its true distance. Driving
+    # straight at a goal 3 m ahead, odometry enters the 0.3 m circle at 2.7 m (within one
+    # 0.12 m step) while the chair is truly at about odom_x / 1.1 = 2.45-2.56 m, 0.44-0.55 m
+    # short: the episode ends as the chair's navigator would end it, and it is no success.
+    error = 0.10
+    biased = EncoderErrors(
+        speed_error_knots_rad_s=(0.0,), left_speed_error=(error,), right_speed_error=(error,)
+    )
+    env = make(encoder_errors=biased, goal=(3.0, 0.0))
+    env.reset(seed=0)
+    for _ in range(60):
+        _, _, terminated, truncated, info = env.step(FULL_AHEAD)
+        if terminated or truncated:
+            break
+    assert terminated and not truncated
+    assert 2.7 <= info["odom_x"] < 2.7 + 0.13
+    assert info["true_x"] == pytest.approx(info["odom_x"] / (1 + error), abs=0.03)
+    assert info["goal_distance_m"] > 0.4 and not info["is_success"]
+    assert info["arrival_error_m"] == pytest.approx(info["goal_distance_m"])
+    assert info["reward_waypoint"] == 0.0  # no bonus for arriving only in odometry
+
+
+def test_the_square_is_driven_corner_by_corner_on_odometry():
+    env = make(task="square")
+    obs, info = env.reset(seed=0)
+    corners = []
+    for _ in range(900):
+        obs, _, terminated, truncated, info = env.step(pursue(obs))
+        if info["waypoint_index"] > len(corners):
+            corners.append((info["odom_x"], info["odom_y"]))
+        if terminated or truncated:
+            break
+    # Four corners, each reached by odometry within 0.3 m, then the episode ends: 24 m of
+    # path at up to 1.2 m/s takes at least 20 s.
+    assert terminated and info["waypoint_index"] == 4 and len(corners) == 4
+    for (x, y), corner in zip(corners, [(6, 0), (6, 6), (0, 6), (0, 0)], strict=True):
+        assert math.hypot(x - corner[0], y - corner[1]) <= 0.3
+    assert info["t"] >= 24.0 / 1.2
+    # Where the chair really ended is what info reports as the final arrival error.
+    assert info["arrival_error_m"] == pytest.approx(math.hypot(info["true_x"], info["true_y"]))
 
 
 def test_time_limit_truncates_and_does_not_terminate():

@@ -15,7 +15,7 @@ import wheelchair_sim.envs
 README = Path(wheelchair_sim.envs.__file__).with_name("README.md")
 
 
-def test_readme_example_reaches_the_goal_and_prints_what_the_text_says():
+def test_readme_example_runs_and_prints_what_the_text_says():
     text = README.read_text(encoding="utf-8")
     (code,) = re.findall(r"```python\n(.*?)```", text, flags=re.DOTALL)
     # gym.make("wheelchair_sim:...") finds the id once registered, however the package loaded.
@@ -24,6 +24,7 @@ def test_readme_example_reaches_the_goal_and_prints_what_the_text_says():
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         exec(compile(code, str(README), "exec"), namespace)
-    assert namespace["terminated"] and namespace["info"]["is_success"]
+    # The text: the episode ends on odometry's arrival, short of the true goal.
+    assert namespace["terminated"] and not namespace["info"]["is_success"]
     printed = out.getvalue().strip()
     assert f"This prints `{printed}`" in text

@@ -33,27 +33,33 @@ def test_segment_distance(p, expected):
     )
 
 
-def test_progress_is_the_approach_to_the_active_waypoint():
+def test_progress_is_the_true_approach_to_the_active_waypoint():
     route = RouteProgress(np.array([[3.0, 0.0]]), radius_m=0.3)
-    progress, reached = route.advance(np.array([1.0, 0.0]))
-    # From 3 m away to 2 m away.
+    p = np.array([1.0, 0.0])
+    progress, arrivals = route.advance(estimate=np.array([2.5, 0.0]), truth=p)
+    # From 3 m away to 2 m away, whatever odometry believes.
     assert progress == pytest.approx(1.0)
-    assert reached == 0
-    progress, _ = route.advance(np.array([1.0, 2.0]))
+    assert arrivals == []
+    p = np.array([1.0, 2.0])
+    progress, _ = route.advance(estimate=p, truth=p)
     # From 2 m to hypot(2, 2) m: moving sideways loses ground.
     assert progress == pytest.approx(2.0 - math.hypot(2.0, 2.0))
     # The path is the start-to-goal segment along x: 2 m off it.
     assert route.cross_track(np.array([1.0, 2.0])) == pytest.approx(2.0)
 
 
-def test_waypoints_advance_within_the_radius_and_the_route_ends():
+def test_the_estimate_switches_waypoints_and_the_truth_gives_the_arrival_error():
     route = RouteProgress(square_waypoints(2.0), radius_m=0.25)
-    assert route.advance(np.array([1.8, 0.1]))[1] == 1  # hypot(0.2, 0.1) = 0.22 <= 0.25
+    # The truth is within the radius, the estimate is not: no switch.
+    assert route.advance(estimate=np.array([1.5, 0.0]), truth=np.array([2.0, 0.0]))[1] == []
+    # The estimate within hypot(0.2, 0.1) = 0.22 <= 0.25 m; the truth 1 m short of the corner.
+    _, arrivals = route.advance(estimate=np.array([1.8, 0.1]), truth=np.array([1.0, 0.0]))
+    assert arrivals == [pytest.approx(1.0)]
     np.testing.assert_array_equal(route.active, [2.0, 2.0])
     # The active segment now runs from (2, 0) to (2, 2): (1, 1) is 1 m off it.
     assert route.cross_track(np.array([1.0, 1.0])) == pytest.approx(1.0)
     for corner in ([2.0, 2.0], [0.0, 2.0], [0.0, 0.0]):
-        route.advance(np.array(corner))
+        route.advance(estimate=np.array(corner), truth=np.array(corner))
     assert route.done and route.index == 4
 
 
