@@ -35,12 +35,14 @@ class WheelchairNavEnv(gym.Env):
     24 V hub motors) drives on a floor. The agent holds the joystick; the chair's controller
     turns it into wheel speeds within its limits, and simulated encoders feed the project's
     odometry core. The agent observes only that odometry estimate (as the real chair's
-    computer would), never the ground truth, while the task is judged on the true pose: how
-    odometry drift hurts a policy is what this environment measures. `info` carries the true
-    pose and the odometry error for that purpose.
+    computer would), never the ground truth. Like the chair's own navigator, the route moves
+    on to the next waypoint when *odometry* says the chair is there; the reward and
+    `info["is_success"]` judge the *true* pose. How odometry drift hurts a policy is what this
+    environment measures; `info` carries the true pose and the odometry error for that.
 
     Two tasks: `"goal"` (reach one goal point) and `"square"` (the paper's 6 x 6 m square,
-    counter-clockwise: corners (6, 0), (6, 6), (0, 6), back to (0, 0), each a waypoint).
+    counter-clockwise: corners (6, 0), (6, 6), (0, 6), back to (0, 0), each a waypoint; the
+    paper's Table III is this run, the chair ending 0.38 m from where odometry put it).
 
     ## Action Space
     `Box(-1, 1, (2,), float32)`, a normalised joystick; values outside are clipped.
@@ -79,12 +81,13 @@ class WheelchairNavEnv(gym.Env):
     Computed every step from the true pose, with the weights of `reward_weights`
     (`RewardWeights`, defaults in brackets):
 
-    - *progress* [1 /m]: metres of approach to the active waypoint in this step;
+    - *progress* [1 /m]: metres of true approach to the active waypoint in this step;
     - *path* [0.5 /(m s)]: minus the distance from the straight segment leading to the active
       waypoint [m], times the step duration [s];
     - *effort* [0.05 /s]: minus the squared joystick deflection (a0^2 + a1^2), times the step
       duration [s];
-    - *waypoint* [1]: a bonus for each waypoint reached (within `goal_radius_m` of the truth);
+    - *waypoint* [1]: a bonus for each waypoint odometry reaches while the true pose is
+      within `goal_radius_m` of it too (`info["arrival_error_m"]` is that true distance);
     - *tip* [10]: minus this once, when the chair tips over.
 
     `info` holds each weighted term (`reward_progress`, `reward_path`, `reward_effort`,
@@ -99,8 +102,9 @@ class WheelchairNavEnv(gym.Env):
 
     ## Episode End
     ### Termination
-    The true pose comes within `goal_radius_m` of the last waypoint, or the chair tips over
-    (chassis more than 30 degrees from upright).
+    The odometry estimate comes within `goal_radius_m` of the last waypoint (the chair
+    believes it has arrived; `info["is_success"]` says whether the true pose is within
+    `goal_radius_m` too), or the chair tips over (chassis more than 30 degrees from upright).
 
     ### Truncation
     Simulated time reaches `time_limit_s` (30 s for `"goal"`, 90 s for `"square"`).
@@ -207,6 +211,7 @@ class WheelchairNavEnv(gym.Env):
         self._renderer: Any = None
         self._steps = 0
         self._tipped = False
+        self._arrival_error = 0.0
         self._terms = dict.fromkeys(REWARD_TERMS, 0.0)
 
     # -- Gymnasium API ---------------------------------------------------------------------------
@@ -234,6 +239,7 @@ class WheelchairNavEnv(gym.Env):
         )
         self._steps = 0
         self._tipped = False
+        self._arrival_error = 0.0
         self._terms = dict.fromkeys(REWARD_TERMS, 0.0)
         return self._observation(), self._info()
 
@@ -252,16 +258,18 @@ class WheelchairNavEnv(gym.Env):
                 odom.update(sample)
         self._steps += 1
 
-        truth = self._twin.truth()
-        position = np.array([truth.x, truth.y])
-        progress, reached = self._route.advance(position)
+        truth, pose = self._twin.truth(), odom.pose
+        here = np.array([truth.x, truth.y])
+        progress, arrivals = self._route.advance(np.array([pose.x, pose.y]), here)
+        if arrivals:
+            self._arrival_error = arrivals[-1]
         self._tipped = bool(self._twin.tipped)
         w = self.weights
         self._terms = {
             "reward_progress": w.progress * progress,
-            "reward_path": -w.path * self._route.cross_track(position) * self.dt,
+            "reward_path": -w.path * self._route.cross_track(here) * self.dt,
             "reward_effort": -w.effort * (a0 * a0 + a1 * a1) * self.dt,
-            "reward_waypoint": w.waypoint * reached,
+            "reward_waypoint": w.waypoint * sum(e <= self.goal_radius_m for e in arrivals),
             "reward_tip": -w.tip if self._tipped else 0.0,
         }
         reward = sum(self._terms.values())
@@ -350,4 +358,6 @@ class WheelchairNavEnv(gym.Env):
 
     def _info(self, truth: TruthState | None = None) -> dict[str, Any]:
         truth = truth or self._twin.truth()
-        return make_info(truth, self._odom.pose, self._route, self._tipped, self._terms)
+        return make_info(
+            truth, self._odom.pose, self._route, self._tipped, self._arrival_error, self._terms
+        )

@@ -81,7 +81,12 @@ def observe(pose: Pose, twist: Twist, goal: np.ndarray, space: spaces.Box) -> np
 
 
 def make_info(
-    truth: TruthState, pose: Pose, route: RouteProgress, tipped: bool, terms: dict[str, float]
+    truth: TruthState,
+    pose: Pose,
+    route: RouteProgress,
+    tipped: bool,
+    arrival_error_m: float,
+    terms: dict[str, float],
 ) -> dict[str, Any]:
     """The ``info`` dict: true pose, odometry pose, its error, route state, reward terms.
 
@@ -90,10 +95,13 @@ def make_info(
         pose: The odometry estimate.
         route: The route's progress.
         tipped: Whether the chair has tipped over.
+        arrival_error_m: True distance from the last waypoint odometry reached, when it
+            reached it [m]; 0 before the first.
         terms: The weighted reward terms of the last step (all 0 after reset).
     """
     goal = route.active
     here = (truth.x, truth.y)
+    distance = route.distance(here)
     return {
         "t": truth.t,
         "true_x": truth.x,
@@ -108,10 +116,12 @@ def make_info(
         "heading_error_rad": math.remainder(pose.heading - truth.heading, 2.0 * math.pi),
         "goal_x": float(goal[0]),
         "goal_y": float(goal[1]),
-        "goal_distance_m": route.distance(here),
+        "goal_distance_m": distance,
         "cross_track_m": route.cross_track(here),
         "waypoint_index": route.index,
-        "is_success": route.done,
+        "arrival_error_m": arrival_error_m,
+        # Odometry says the route is done and the chair really is at its end.
+        "is_success": route.done and distance <= route.radius_m,
         "tipped": tipped,
         **terms,
     }

@@ -66,7 +66,11 @@ class RewardWeights:
 
 
 class RouteProgress:
-    """Tracks which waypoint is active and scores each step against the route.
+    """Which waypoint is active, switched by the odometry estimate, scored on the truth.
+
+    The chair's own navigator can only know where odometry puts it, so the estimate decides
+    when a waypoint is reached and the route moves on (the observation then never depends on
+    the truth); the reward measures the true motion against the same waypoint.
 
     Args:
         waypoints: ``(N, 2)`` waypoints [m] in the start (odometry) frame, visited in order.
@@ -85,7 +89,7 @@ class RouteProgress:
 
     @property
     def done(self) -> bool:
-        """True once the last waypoint has been reached."""
+        """True once the estimate has reached the last waypoint."""
         return self.index >= len(self.waypoints)
 
     @property
@@ -106,21 +110,24 @@ class RouteProgress:
         """Distance from ``p`` to the active path segment [m]."""
         return segment_distance(np.asarray(p, dtype=np.float64), self.segment_start(), self.active)
 
-    def advance(self, p: np.ndarray) -> tuple[float, int]:
-        """Score a move to ``p`` and step past every waypoint now within the radius.
+    def advance(self, estimate: np.ndarray, truth: np.ndarray) -> tuple[float, list[float]]:
+        """Score a step and move past every waypoint the estimate has now reached.
 
         Args:
-            p: Position after the step [m], start frame.
+            estimate: Odometry position after the step [m], start frame.
+            truth: True position after the step [m], start frame.
 
         Returns:
-            ``(progress, reached)``: metres of approach to the waypoint that was active before
-            the step [m], and how many waypoints were reached in this step.
+            ``(progress, arrivals)``: metres of true approach to the waypoint that was active
+            before the step [m], and for each waypoint the estimate reached in this step, the
+            true distance from it at that moment [m].
         """
-        p = np.asarray(p, dtype=np.float64)
-        progress = self._last_distance - self.distance(p)
-        reached = 0
-        while not self.done and self.distance(p) <= self.radius_m:
+        estimate = np.asarray(estimate, dtype=np.float64)
+        truth = np.asarray(truth, dtype=np.float64)
+        progress = self._last_distance - self.distance(truth)
+        arrivals = []
+        while not self.done and self.distance(estimate) <= self.radius_m:
+            arrivals.append(self.distance(truth))
             self.index += 1
-            reached += 1
-        self._last_distance = self.distance(p)
-        return progress, reached
+        self._last_distance = self.distance(truth)
+        return progress, arrivals
