@@ -41,8 +41,9 @@ class WheelchairNavEnv(gym.Env):
     environment measures; `info` carries the true pose and the odometry error for that.
 
     Two tasks: `"goal"` (reach one goal point) and `"square"` (the paper's 6 x 6 m square,
-    counter-clockwise: corners (6, 0), (6, 6), (0, 6), back to (0, 0), each a waypoint; the
-    paper's Table III is this run, the chair ending 0.38 m from where odometry put it).
+    counter-clockwise: corners (6, 0), (6, 6), (0, 6), back to (0, 0), each a waypoint; in
+    the paper's Table III run odometry put the chair at (-0.47, 0.38) m at the true end, 0.60 m
+    off).
 
     ## Action Space
     `Box(-1, 1, (2,), float32)`, a normalised joystick; values outside are clipped.
