@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import collections
 import contextlib
+import errno
 import os
 import threading
 import time
@@ -250,6 +251,20 @@ class SerialSource:
         self.stop()
 
 
+_HINTS = {
+    errno.ENOENT: "no such device (is the cable plugged in?)",
+    errno.EACCES: "permission denied (add the user to the dialout group)",
+    errno.EAGAIN: "busy: another program has it open",
+    errno.EBUSY: "busy: another program has it open",
+}
+
+
 def _reason(exc: BaseException) -> str:
-    strerror = getattr(exc, "strerror", None)
-    return strerror or str(exc) or type(exc).__name__
+    """The root OS error of a pyserial exception, in words a user can act on."""
+    for e in (exc.__context__, exc):
+        if isinstance(e, OSError) and e.errno in _HINTS:
+            return _HINTS[e.errno]
+    for e in (exc.__context__, exc):
+        if isinstance(e, OSError) and e.strerror:
+            return e.strerror
+    return str(exc) or type(exc).__name__

@@ -4,6 +4,8 @@ import itertools
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hardware.protocol import FLAG_FIRST_AFTER_BOOT, HelloFrame, SampleFrame
 from hardware.unwrap import SampleUnwrapper, wrap_diff
@@ -138,3 +140,37 @@ def test_reboot_epoch_keeps_the_pose_continuous():
     # not invented.
     assert est.pose.x == pytest.approx(2 * 200 * 64 * metres_per_count, abs=1e-9)
     assert est.pose.heading == 0.0
+
+
+# Frame sequences built from steps that hit every rule: repeats, normal steps, gaps, wraps,
+# time running backwards, new boot ids and first-after-boot flags.
+_step = st.tuples(
+    st.sampled_from([0, 1, 5000, 11_000_000, 2**31, 2**32 - 5000]),  # t_us step [us]
+    st.integers(-(2**31), 2**31),  # count step
+    st.sampled_from([0, 1, 1, 1, 2, 60_000]),  # seq step
+    st.sampled_from([None, None, None, None, 1, 2]),  # a HELLO with this boot id first
+    st.sampled_from([0, 0, 0, FLAG_FIRST_AFTER_BOOT]),
+    st.floats(0.0, 12.0),  # host time step [s]
+)
+
+
+@settings(derandomize=True, max_examples=300, deadline=None)
+@given(st.lists(_step, max_size=80))
+def test_fuzz_any_frame_sequence_keeps_the_seam_contract(steps):
+    u = SampleUnwrapper(max_gap_s=10.0)
+    t_us = count = seq = 0
+    host = 0.0
+    last_t: dict[int, float] = {}
+    epoch = 0
+    for dt, dc, ds, boot, flags, dh in steps:
+        t_us, count, seq, host = t_us + dt, count + dc, seq + ds, host + dh
+        if boot is not None:
+            u.push(hello(boot, seq % 2**16, t_us % 2**32), host)
+            seq += 1
+        s = u.push(SampleFrame(seq % 2**16, t_us % 2**32, i32(count), i32(-count), flags), host)
+        if s is None:
+            continue
+        # The seam: epochs never go back, and time strictly increases within one.
+        assert s.epoch >= epoch
+        assert s.t > last_t.get(s.epoch, -math.inf)
+        epoch, last_t[s.epoch] = s.epoch, s.t

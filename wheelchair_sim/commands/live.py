@@ -106,10 +106,16 @@ def run(args: argparse.Namespace) -> int:
     from hardware.rawlog import RawLogWriter
     from hardware.serial_source import PortError, SerialSource
     from hardware.session import OdometrySession
+    from odometry.errors import ConfigError
     from odometry.profile import load_profile
 
     profile = load_profile(args.profile)
     status = _Status(args.quiet)
+    # Everything that can fail on bad input fails before the port is opened.
+    session = OdometrySession(profile, poses_path=args.poses, keep_rows=False)
+    bridge = rec = None
+    if args.rerun or args.rerun_connect:
+        bridge, rec = _open_rerun(args, status)
     log_path = None
     writer = None
     if not args.no_log:
@@ -120,7 +126,11 @@ def run(args: argparse.Namespace) -> int:
             "profile": profile.name,
             "max_gap_s": args.max_gap_s,
         }
-        writer = RawLogWriter(log_path, meta)
+        try:
+            writer = RawLogWriter(log_path, meta)
+        except OSError as exc:
+            session.close()
+            raise ConfigError(f"cannot write raw log {log_path}: {exc.strerror}") from None
     source = SerialSource(
         args.port,
         args.baud,
@@ -132,14 +142,11 @@ def run(args: argparse.Namespace) -> int:
     try:
         source.open()
     except PortError:
+        session.close()
         if writer is not None:  # nothing was recorded: leave no empty log behind
             writer.close()
             log_path.unlink(missing_ok=True)
         raise
-    session = OdometrySession(profile, poses_path=args.poses, keep_rows=False)
-    bridge = rec = None
-    if args.rerun or args.rerun_connect:
-        bridge, rec = _open_rerun(args, status)
     if log_path is not None:
         status.event(f"raw log: {log_path}")
     deadline = math.inf if args.duration is None else time.monotonic() + args.duration

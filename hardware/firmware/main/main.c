@@ -12,11 +12,14 @@
  * Not compiled on the development machine (no ESP-IDF there); the logic it calls lives in
  * ../core and is compiled and tested on the host by tests/hardware/test_firmware_host.py.
  */
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "driver/gptimer.h"
 #include "driver/pulse_cnt.h"
 #include "driver/uart.h"
+#include "esp_attr.h"
+#include "esp_err.h"
 #include "esp_random.h"
 #include "esp_system.h"
 #include "esp_timer.h"
@@ -36,6 +39,18 @@
 #define WC_QUEUE_LEN 64
 /* 140 wheel rpm x 12,000 counts/rev / 60 = 28,000 counts/s; allow 4x that per period. */
 #define WC_MAX_COUNTS_PER_S 112000u
+
+/* Kconfig leaves a bool that is off undefined. */
+#ifdef CONFIG_WC_LEFT_INVERT
+#define WC_LEFT_INVERT true
+#else
+#define WC_LEFT_INVERT false
+#endif
+#ifdef CONFIG_WC_RIGHT_INVERT
+#define WC_RIGHT_INVERT true
+#else
+#define WC_RIGHT_INVERT false
+#endif
 
 typedef struct {
     uint8_t len;
@@ -165,8 +180,8 @@ void app_main(void)
     wc_sampler_init(&s_sampler, &identity, (uint32_t)(WC_MAX_COUNTS_PER_S / CONFIG_WC_SAMPLE_RATE_HZ));
     ESP_ERROR_CHECK(uart_driver_install(WC_UART, 256, 4096, 0, NULL, 0));
     ESP_ERROR_CHECK(uart_param_config(WC_UART, &uart_cfg));
-    s_left = make_encoder(CONFIG_WC_LEFT_A_GPIO, CONFIG_WC_LEFT_B_GPIO, CONFIG_WC_LEFT_INVERT);
-    s_right = make_encoder(CONFIG_WC_RIGHT_A_GPIO, CONFIG_WC_RIGHT_B_GPIO, CONFIG_WC_RIGHT_INVERT);
+    s_left = make_encoder(CONFIG_WC_LEFT_A_GPIO, CONFIG_WC_LEFT_B_GPIO, WC_LEFT_INVERT);
+    s_right = make_encoder(CONFIG_WC_RIGHT_A_GPIO, CONFIG_WC_RIGHT_B_GPIO, WC_RIGHT_INVERT);
     s_tx_queue = xQueueCreate(WC_QUEUE_LEN, sizeof(wc_item_t));
     xTaskCreatePinnedToCore(uart_task, "wc_uart", 3072, NULL, 5, NULL, 0);
     xTaskCreatePinnedToCore(sampler_task, "wc_sampler", 3072, NULL, configMAX_PRIORITIES - 2,
