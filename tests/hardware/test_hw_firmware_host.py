@@ -1,5 +1,6 @@
 """The firmware's portable C core, compiled on the host with sanitizers, vs. the Python codec."""
 
+import random
 import shutil
 import subprocess
 from pathlib import Path
@@ -120,3 +121,20 @@ def test_c_sampler_flags(harness):
         proto.FLAG_COUNTER_FAULT,
         proto.FLAG_FRAMES_DROPPED,
     ]
+
+
+def test_c_cobs_matches_the_cobs_package(harness):
+    from cobs import cobs
+
+    rng = random.Random(0)
+    # Edge cases around the 254-byte block, then random data with zeros rare to frequent.
+    inputs = [b"", b"\x00", b"\x00" * 300, *(b"\x07" * n for n in (253, 254, 255, 508, 509))]
+    for _ in range(200):
+        zero_p = rng.choice([0.0, 0.01, 0.2, 0.9])
+        n = rng.randrange(0, 1000)
+        data = (0 if rng.random() < zero_p else rng.randrange(1, 256) for _ in range(n))
+        inputs.append(bytes(data))
+    encoded = harness([f"cobs {x.hex()}" for x in inputs])
+    assert encoded == [cobs.encode(x).hex() for x in inputs]
+    decoded = harness([f"uncobs {cobs.encode(x).hex()}" for x in inputs])
+    assert decoded == [x.hex() for x in inputs]

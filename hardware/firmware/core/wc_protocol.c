@@ -21,25 +21,27 @@ size_t wc_cobs_encode(const uint8_t *src, size_t len, uint8_t *dst, size_t cap)
         return 0;
     }
     for (size_t i = 0; i < len; i++) {
-        if (src[i] == 0) {
-            dst[code_at] = code;
-            code_at = out++;
-            code = 1;
-        } else {
+        if (src[i] != 0) {
             if (out >= cap) {
                 return 0;
             }
             dst[out++] = src[i];
             code++;
-            if (code == 0xFFu) {
+            if (code != 0xFFu) {
+                continue;
+            }
+            if (i + 1 == len) { /* a full 254-byte block ends the data: no code byte after it */
                 dst[code_at] = code;
-                code_at = out++;
-                code = 1;
+                return out;
             }
         }
-        if (out > cap) {
+        /* A zero, or a full block with more data to come: close the block, open the next. */
+        dst[code_at] = code;
+        if (out >= cap) {
             return 0;
         }
+        code_at = out++;
+        code = 1;
     }
     dst[code_at] = code;
     return out;

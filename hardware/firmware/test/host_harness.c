@@ -7,6 +7,7 @@
  *   init BOOT PERIOD MAX_STEP                 -> "ok"  (starts a sampler boot)
  *   latch T_US LEFT RIGHT                     -> hex of the sampler's output
  *   dropped                                   -> "ok"
+ *   cobs HEX / uncobs HEX                     -> hex of the COBS encoding / decoding, or "error"
  */
 #include <inttypes.h>
 #include <stdio.h>
@@ -87,11 +88,13 @@ static void decode(const char *hex)
 
 int main(void)
 {
-    char line[1024];
+    char line[4200];
     wc_sampler_t sampler;
     uint8_t out[WC_SAMPLER_OUT_MAX];
     while (fgets(line, sizeof line, stdin)) {
-        char cmd[16], hex[600];
+        char cmd[16], hex[4100];
+        uint8_t raw[2100], enc[2100];
+        int nraw;
         long long v[12];
         if (sscanf(line, "%15s", cmd) != 1) {
             continue;
@@ -109,8 +112,25 @@ int main(void)
                             (uint8_t)v[4], (uint8_t)v[5], (uint8_t)v[6], (uint16_t)v[7],
                             (uint16_t)v[8], (uint16_t)v[9], to_u32(v[10])};
             print_hex(out, wc_encode_hello(&h, out, sizeof out));
-        } else if (strcmp(cmd, "decode") == 0 && sscanf(line, "%*s %599s", hex) == 1) {
+        } else if (strcmp(cmd, "decode") == 0 && sscanf(line, "%*s %4099s", hex) == 1) {
             decode(hex);
+        } else if (strcmp(cmd, "cobs") == 0 || strcmp(cmd, "uncobs") == 0) {
+            size_t n;
+            hex[0] = 0;
+            sscanf(line, "%*s %4099s", hex);
+            nraw = from_hex(hex, raw, 1050);
+            if (nraw < 0) {
+                printf("error\n");
+            } else if (cmd[0] == 'c') {
+                print_hex(enc, wc_cobs_encode(raw, (size_t)nraw, enc, sizeof enc));
+            } else {
+                n = wc_cobs_decode(raw, (size_t)nraw, enc, sizeof enc);
+                if (n == WC_COBS_ERROR) {
+                    printf("error\n");
+                } else {
+                    print_hex(enc, n);
+                }
+            }
         } else if (strcmp(cmd, "init") == 0 &&
                    sscanf(line, "%*s %lld %lld %lld", &v[0], &v[1], &v[2]) == 3) {
             wc_hello_t id = {0, 0, to_u32(v[0]), 1, 1, 0, 0, 2400, 100, 20, to_u32(v[1])};
