@@ -3,9 +3,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from twin_helpers import run
 
 from odometry.paper_data import table1_tachometer_rpm, table2_wheel_speed_rad_s
+from tests.twin.twin_helpers import run
 from wheelchair_sim.encoders import ENCODER_PRESETS, EncoderErrors, window_speeds
 from wheelchair_sim.model import ChairVariant
 from wheelchair_sim.twin import ChairTwin

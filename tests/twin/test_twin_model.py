@@ -3,9 +3,9 @@ import math
 import mujoco
 import numpy as np
 import pytest
-from twin_helpers import MOTOR_K, MOTOR_R, run
 
 from odometry.errors import ConfigError
+from tests.twin.twin_helpers import MOTOR_K, MOTOR_R, run
 from wheelchair_sim.encoders import ENCODER_PRESETS, EncoderErrors
 from wheelchair_sim.model import Bump, ChairVariant, FloorPatch, build_model, build_spec
 from wheelchair_sim.paths import models_dir

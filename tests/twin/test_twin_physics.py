@@ -2,7 +2,9 @@ import math
 
 import numpy as np
 import pytest
-from twin_helpers import (
+
+from odometry.kinematics import forward
+from tests.twin.twin_helpers import (
     MAX_TORQUE_NM,
     NO_LOAD_RAD_S,
     RATED_RAD_S,
@@ -11,8 +13,6 @@ from twin_helpers import (
     motor_speed_at_load,
     run,
 )
-
-from odometry.kinematics import forward
 from wheelchair_sim.model import ChairVariant
 from wheelchair_sim.twin import ChairLimits, ChairTwin
 
