@@ -264,6 +264,8 @@ def _reason(exc: BaseException) -> str:
     for e in (exc.__context__, exc):
         if isinstance(e, OSError) and e.errno in _HINTS:
             return _HINTS[e.errno]
+    if "returned no data" in str(exc):  # pyserial's words for a vanished USB device
+        return "device disconnected"
     for e in (exc.__context__, exc):
         if isinstance(e, OSError) and e.strerror:
             return e.strerror

@@ -155,6 +155,11 @@ def run(args: argparse.Namespace) -> int:
         source.start()
         while time.monotonic() < deadline and (source.running or source.pending):
             sample = source.get(timeout=0.1)
+            if sample is not None and sample.epoch != session.last_epoch:
+                status.event(
+                    f"epoch {sample.epoch}: the device rebooted or the stream broke off; "
+                    "the pose carries on from where it was"
+                )
             if sample is not None and session.feed(sample) and rec is not None:
                 p = session.estimator.pose
                 bridge.log_pose(rec, p.t, p.x, p.y, p.heading)
