@@ -78,8 +78,20 @@ class SimulatedEncoders:
         self._counts_per_rad = geometry.counts_per_rev / (2.0 * math.pi)
         self.reset(0.0, 0.0)
 
-    def reset(self, left_angle: float, right_angle: float, t: float = 0.0) -> None:
-        """Zero the counts at the given wheel angles [rad] and restart the latch clock at t [s]."""
+    def reset(
+        self, left_angle: float, right_angle: float, t: float = 0.0, seed: int | None = None
+    ) -> None:
+        """Zero the counts at the given wheel angles [rad] and restart the latch clock at t [s].
+
+        Args:
+            left_angle: Left wheel angle that reads zero counts [rad].
+            right_angle: Right wheel angle that reads zero counts [rad].
+            t: Device time of the first latch [s].
+            seed: New seed of the random error sources; ``None`` keeps the current one, so a
+                reset replays the same errors.
+        """
+        if seed is not None:
+            self._seed = seed
         e = self.errors
         self._rng = np.random.default_rng(self._seed)
         g = self.geometry

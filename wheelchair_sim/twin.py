@@ -93,8 +93,18 @@ class ChairTwin:
 
     # -- state -------------------------------------------------------------------------------
 
-    def reset(self, x: float = 0.0, y: float = 0.0, heading: float = 0.0) -> None:
-        """Put the chair at rest at a pose [m, m, rad], brakes on, encoders and clock at zero."""
+    def reset(
+        self, x: float = 0.0, y: float = 0.0, heading: float = 0.0, *, seed: int | None = None
+    ) -> None:
+        """Put the chair at rest at a pose [m, m, rad], brakes on, encoders and clock at zero.
+
+        Args:
+            x: Start position along the floor's x axis [m].
+            y: Start position along the floor's y axis [m].
+            heading: Start heading, counter-clockwise from x [rad].
+            seed: New seed of the encoders' random error sources; ``None`` keeps the current
+                one, so a reset replays the same encoder errors.
+        """
         m, d = self.model, self.data
         mujoco.mj_resetDataKeyframe(m, d, m.key("home").id)
         if self._free >= 0:
@@ -111,7 +121,7 @@ class ChairTwin:
         d.time = 0.0
         mujoco.mj_forward(m, d)
         self._step = 0
-        self._encoders.reset(*self.wheel_angles, t=0.0)
+        self._encoders.reset(*self.wheel_angles, t=0.0, seed=seed)
 
     @property
     def time(self) -> float:

@@ -57,6 +57,22 @@ def test_same_seed_same_samples_other_seed_other_samples():
     assert trace(5) != trace(6)
 
 
+def test_reset_with_a_seed_reseeds_the_encoders_without_rebuilding():
+    # One twin reset with seed 6 must give exactly what a twin built with seed 6 gives, and a
+    # reset without a seed replays the errors of the seed in force.
+    def drive(twin):
+        twin.command_wheels(12.0, 12.0)
+        return run(twin, 3.0)
+
+    built6 = drive(ChairTwin(STAND, encoder_errors=ENCODER_PRESETS["realistic"], seed=6))
+    twin = ChairTwin(STAND, encoder_errors=ENCODER_PRESETS["realistic"], seed=5)
+    drive(twin)
+    twin.reset(seed=6)
+    assert drive(twin) == built6
+    twin.reset()
+    assert drive(twin) == built6
+
+
 def stand_run(errors, left=10.0, right=10.0, seconds=3.0, seed=0):
     twin = ChairTwin(STAND, encoder_errors=errors, seed=seed)
     twin.command_wheels(left, right)

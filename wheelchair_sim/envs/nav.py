@@ -234,7 +234,7 @@ class WheelchairNavEnv(gym.Env):
         encoder_seed = int(self.np_random.integers(2**31 - 1))
         self._prepare_twin(sim, encoder_seed)
         self._route = RouteProgress(self._waypoints(goal), self.goal_radius_m)
-        self._twin.reset(0.0, 0.0, 0.0)
+        self._twin.reset(0.0, 0.0, 0.0, seed=encoder_seed)
         self._odom = OdometryEstimator(
             sim.profile, sim.profile.geometry or self._twin.nominal_geometry
         )
@@ -320,7 +320,7 @@ class WheelchairNavEnv(gym.Env):
         return self._route.waypoints.copy()
 
     def _prepare_twin(self, sim: SimOptions, encoder_seed: int) -> None:
-        """Reuse the twin unless the chair or encoders change, or their seed matters.
+        """Reuse the twin unless the chair or encoders change; ``reset`` reseeds the encoders.
 
         Building a twin compiles the MuJoCo model (about 80 ms); a reset costs 2 ms.
         """
@@ -329,7 +329,7 @@ class WheelchairNavEnv(gym.Env):
             and sim.variant == self._sim.variant
             and sim.encoder_errors == self._sim.encoder_errors
         )
-        if not same or sim.stochastic:
+        if not same:
             self._twin = ChairTwin(
                 sim.variant,
                 encoder_errors=sim.encoder_errors,

@@ -42,20 +42,6 @@ class SimOptions:
     encoder_errors: EncoderErrors
     profile: Profile
 
-    @property
-    def stochastic(self) -> bool:
-        """True when the encoders draw random numbers (their seed matters)."""
-        e = self.encoder_errors
-        return any(
-            v > 0
-            for v in (
-                e.sample_jitter_s,
-                e.dropped_frame_prob,
-                e.missed_count_prob,
-                e.spurious_count_prob,
-            )
-        )
-
 
 def resolve_variant(variant: Any, floor: Any, occupant_mass_kg: Any) -> ChairVariant:
     """The chair variant, with the ``floor`` and ``occupant_mass_kg`` shortcuts applied.
