@@ -35,9 +35,18 @@ def _accepted(t: np.ndarray) -> np.ndarray:
 
 
 def _segment_ticks(
-    t: np.ndarray, left: np.ndarray, right: np.ndarray, profile: Profile, rpc: float
+    t: np.ndarray,
+    left: np.ndarray,
+    right: np.ndarray,
+    profile: Profile,
+    rpc: float,
+    closed: bool,
 ) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
-    """Ticks of one epoch: (start time, tick times, dt, left and right speeds [rad/s])."""
+    """Ticks of one epoch: (start time, tick times, dt, left and right speeds [rad/s]).
+
+    A ``closed`` epoch (a later one follows) ends with a tick at its last accepted sample, as
+    the streaming estimator closes an epoch when the next one starts.
+    """
     ok = _accepted(t)
     ta, la, ra = t[ok], left[ok], right[ok]
     if ta.shape[0] == 0:
@@ -54,6 +63,9 @@ def _segment_ticks(
     else:
         k = profile.update.tick_indices(ta, ta[0])
         ticks = np.flatnonzero(k[1:] > k[:-1]) + 1
+        last = ta.shape[0] - 1
+        if closed and last > 0 and (ticks.shape[0] == 0 or ticks[-1] != last):
+            ticks = np.append(ticks, last)
     prev = np.concatenate(([0], ticks[:-1])).astype(np.intp)
     if window:
         oldest = np.searchsorted(ta, ta[ticks] - profile.speed.window_s, side="left")
@@ -108,7 +120,8 @@ def estimate_batch(
     parts = []
     bounds = _epoch_starts(epoch) if t.shape[0] else np.array([0, 0])
     for lo, hi in itertools.pairwise(bounds):
-        seg = _segment_ticks(t[lo:hi], left[lo:hi], right[lo:hi], profile, rpc)
+        closed = hi < t.shape[0]
+        seg = _segment_ticks(t[lo:hi], left[lo:hi], right[lo:hi], profile, rpc, closed)
         if seg is not None:
             parts.append(seg)
     t0 = parts[0][0] if parts else start.t

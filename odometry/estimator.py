@@ -7,8 +7,10 @@ Stream rules (DESIGN.md, the seam):
 
 - a sample whose time is not later than the previous accepted one of its epoch (or is NaN or
   infinite) is counted in ``stats.skipped_time`` and ignored;
-- a new epoch (the device rebooted, its counts restarted) starts differencing afresh from its
-  first sample: the pose is kept, never jumped, and no motion is invented across the gap.
+- a new epoch (the device rebooted, its counts restarted) first closes the old one: its last
+  accepted sample becomes an update tick, so no counted motion is lost; then differencing
+  starts afresh from the new epoch's first sample: the pose is kept, never jumped, and no
+  motion is invented across the gap.
 """
 
 from __future__ import annotations
@@ -116,6 +118,7 @@ class OdometryEstimator:
         self._has_ref = False
         self._t0 = self._k = 0.0  # epoch start [s], grid index of the last tick [-]
         self._ref = (0.0, 0, 0)  # (t [s], left, right [counts]) at the last tick
+        self._last = (0.0, 0, 0)  # the same at the last accepted sample
         self._buf: deque[tuple[float, int, int]] = deque()
         self._v = self._omega = 0.0
         self.reset(start or Pose())
@@ -156,23 +159,28 @@ class OdometryEstimator:
         """
         self._n += 1
         t = sample.t
+        closed = False
         if sample.epoch != self._epoch:
+            closed = self._close_epoch()
             self._epoch = sample.epoch
             self._epochs += 1
             self._last_t = -math.inf
             self._has_ref = False
         if not t > self._last_t or t == math.inf:
             self._skipped += 1
-            return False
+            return closed
         self._last_t = t
         left, right = sample.left_ticks, sample.right_ticks
+        self._last = (t, left, right)
         if not self._has_ref:
             self._has_ref = True
-            self._t0, self._k, self._ref, self._t = t, 0, (t, left, right), t
+            self._t0, self._k, self._ref = t, 0, (t, left, right)
+            if self._updates == 0:
+                self._t = t  # the start pose refers to the first sample; later, the last tick
             if self._window:
                 self._buf.clear()
                 self._buf.append((t, left, right))
-            return False
+            return closed
         buf = self._buf
         if self._window:
             buf.append((t, left, right))
@@ -184,7 +192,12 @@ class OdometryEstimator:
             if k <= self._k:
                 return False
             self._k = k
-        t_ref, l_ref, r_ref = buf[0] if self._window else self._ref
+        self._tick(t, left, right)
+        return True
+
+    def _tick(self, t: float, left: int, right: int) -> None:
+        """Integrate from the last tick to this sample [s, counts, counts]."""
+        t_ref, l_ref, r_ref = self._buf[0] if self._window else self._ref
         span = t - t_ref
         rpc = self._rpc
         wl = (left - l_ref) * rpc / span
@@ -192,6 +205,12 @@ class OdometryEstimator:
         dt = t - self._ref[0]
         self._ref = (t, left, right)
         self._advance(t, dt, wl, wr)
+
+    def _close_epoch(self) -> bool:
+        """Make the epoch's last accepted sample a tick, if it is not one; True if it was not."""
+        if not self._has_ref or self._last[0] <= self._ref[0]:
+            return False
+        self._tick(*self._last)
         return True
 
     def _advance(self, t: float, dt: float, wl: float, wr: float) -> None:

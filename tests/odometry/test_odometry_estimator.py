@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from odometry import ChairGeometry, EncoderSample, OdometryEstimator, Pose, load_profile
+from odometry.batch import estimate_batch
 from odometry.estimator import estimate_stream
 from odometry.integrators import Integrator
 from odometry.stages import Equaliser, HeadingGain, RpmMap, SpeedSource, UpdateInterval
@@ -201,6 +202,33 @@ def test_new_epoch_with_arbitrary_counts_and_later_time():
     traj = estimate_stream(samples, load_profile("default"), geometry())
     assert traj.x[-1] == pytest.approx(2.0, abs=1e-9)
     assert traj.heading[-1] == 0.0
+
+
+def test_a_reboot_between_update_ticks_loses_no_counted_motion():
+    # Epoch 0 samples every 0.007 s, off the 0.02 s update grid, 70 counts per sample
+    # (1 m/s with 1e-4 m per count), and ends at t = 0.994 s with 9,940 counts: 0.994 m that the
+    # device counted before it rebooted. Epoch 1 then counts 0.5 m more. The motion after the
+    # last 0.98 s grid tick of epoch 0 (0.014 m) must be integrated when epoch 1 starts, not lost.
+    n0 = 143  # samples 0 .. 142: t = 0 .. 0.994 s
+    t0 = np.arange(n0) * 0.007
+    c0 = np.arange(n0) * 70
+    t1 = np.arange(51) * 0.01
+    c1 = np.arange(51) * 100
+    samples = samples_from_arrays(t0, c0, c0, [0] * n0)
+    samples += samples_from_arrays(t1, c1, c1, [1] * 51)
+    est = OdometryEstimator(load_profile("default"), geometry())
+    for sample in samples:
+        est.update(sample)
+    assert est.pose.x == pytest.approx((c0[-1] + c1[-1]) * Q, abs=1e-9)  # 0.994 + 0.5 m
+    batch = estimate_batch(
+        np.concatenate([t0, t1]),
+        np.concatenate([c0, c1]),
+        np.concatenate([c0, c1]),
+        np.array([0] * n0 + [1] * 51),
+        load_profile("default"),
+        geometry(),
+    )
+    assert batch.x[-1] == pytest.approx(est.pose.x, abs=1e-12)
 
 
 def test_non_increasing_time_is_counted_and_skipped():
