@@ -52,6 +52,9 @@ class VirtualChair:
         speed: Real-time factor when ``realtime`` (2.0 = twice as fast).
         link: Path of a symlink kept pointing at the current pty (survives unplugs).
         faults: Faults to inject at given sample times.
+        wait_for_reader: In real time, start the scenario's clock only once a reader has the
+            port open, so a user starting ``live`` by hand misses nothing. Fast mode always
+            waits.
         device: The framing logic (defaults to a fresh :class:`VirtualDevice`).
     """
 
@@ -64,8 +67,10 @@ class VirtualChair:
         link: str | Path | None = None,
         faults: Iterable[Fault] = (),
         device: VirtualDevice | None = None,
+        wait_for_reader: bool = False,
     ) -> None:
         self._samples = samples
+        self.wait_for_reader = wait_for_reader
         self.realtime = realtime
         self.speed = speed
         self.link = Path(link) if link is not None else None
@@ -225,6 +230,8 @@ class VirtualChair:
         pending_flags = 0
         t_first = wall_first = None
         try:
+            if self.wait_for_reader and not self._wait_writable():
+                return
             for sample in self._samples:
                 if self._stop.is_set():
                     break

@@ -169,3 +169,24 @@ def test_real_time_without_a_reader_sends_into_the_void():
     assert time.monotonic() - t0 >= 39 * 0.005 / 4
     # 40 SAMPLE frames and the boot HELLO went nowhere, as a UART's do with nothing attached.
     assert (chair.stats["unread"], chair.stats["frames"], chair.stats["samples"]) == (41, 41, 40)
+
+
+def test_real_time_waiting_for_a_reader_starts_the_scenario_when_it_connects(tmp_path):
+    # The reader opens the port 0.3 s after the chair starts; 100 samples 10 ms apart at real
+    # time would have sent ~30 frames into the void by then. Waiting, the reader must get the
+    # scenario from its very first sample (60 / 68 counts; its time is the device's clock).
+    link = tmp_path / "ttyVCHAIR0"
+    chair = VirtualChair(arc_samples(100, dt=0.01), realtime=True, link=link, wait_for_reader=True)
+    chair.start()
+    try:
+        time.sleep(0.3)
+        assert chair.stats["samples"] == 0
+        with SerialSource(link) as source:
+            first = None
+            deadline = time.monotonic() + 10
+            while first is None and time.monotonic() < deadline:
+                first = source.get(timeout=0.1)
+    finally:
+        chair.close()
+    assert first is not None
+    assert (first.left_ticks, first.right_ticks) == (60, 68)

@@ -25,6 +25,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fast", action="store_true", help="as fast as the reader reads")
     parser.add_argument("--speed", type=float, default=1.0, help="real-time factor")
     parser.add_argument("--link", type=Path, help="symlink kept at the current pty")
+    parser.add_argument(
+        "--no-wait",
+        action="store_true",
+        help="start streaming at once instead of when a reader opens the port",
+    )
 
 
 def _read_commands(chair: object) -> None:
@@ -48,21 +53,26 @@ def _read_commands(chair: object) -> None:
 def run(args: argparse.Namespace) -> int:
     """Stream the scenario into the pty until it ends, then hold the port until Ctrl-C."""
     from odometry.errors import ConfigError
+    from wheelchair_sim.runner import simulate_samples
     from wheelchair_sim.scenario import load_scenario
     from wheelchair_sim.virtual_chair import VirtualChair
 
-    try:
-        from wheelchair_sim.runner import simulate_samples
-    except ImportError as exc:
-        raise ConfigError(f"the scenario runner is not available: {exc}") from None
     if args.speed <= 0:
         raise ConfigError(f"--speed must be positive, got {args.speed}")
     scenario = load_scenario(args.scenario)
     link = args.link or Path(tempfile.mkdtemp(prefix="wheelchair-")) / "ttyVCHAIR0"
     samples = simulate_samples(scenario, args.seed, args.trial)
-    chair = VirtualChair(samples, realtime=not args.fast, speed=args.speed, link=link)
+    chair = VirtualChair(
+        samples,
+        realtime=not args.fast,
+        speed=args.speed,
+        link=link,
+        wait_for_reader=not args.no_wait,
+    )
     print(f"virtual chair on {chair.port} (stable link {link}); scenario {scenario.name}")
     print(f"run:  wheelchair-sim live --port {link}")
+    if not args.no_wait:
+        print("the scenario starts when a reader opens the port")
     print("faults on stdin: garbage N | drop N | reboot [DOWN_S] | unplug [SECONDS]", flush=True)
     threading.Thread(target=_read_commands, args=(chair,), daemon=True).start()
     try:
