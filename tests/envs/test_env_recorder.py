@@ -46,6 +46,27 @@ def test_each_episode_is_written_with_its_rewards_and_joystick(tmp_path):
         assert rewards.sum() == pytest.approx(total)
         _, turn = scalars(path, "env/action/turn")
         np.testing.assert_allclose(turn, np.clip(action[1], -1, 1))
+        _, forward = scalars(path, "env/action/forward")
+        np.testing.assert_allclose(forward, np.clip(action[0], -1, 1))
+
+
+def test_the_recording_holds_the_route_and_its_own_layout(tmp_path):
+    env = RerunEpisodeRecorder(gym.make(ENV_ID, time_limit_s=0.2), tmp_path)
+    env.reset(seed=0)
+    waypoints = np.array(env.unwrapped.waypoints, dtype=float)
+    env.step(np.array([1.0, 0.0], dtype=np.float32))
+    env.close()
+    (path,) = env.paths
+    reader = RrdReader(path)
+    assert len(reader.blueprints()) == 1
+    (chunk,) = [
+        c
+        for c in reader.stream().filter(content="world/waypoints", is_static=True)
+        if c.entity_path == "/world/waypoints"
+    ]
+    xyz = np.array(chunk.to_record_batch().to_pydict()["Points3D:positions"][0])
+    # The route's (x, y) as given to the env, drawn just above the floor; float32 storage.
+    np.testing.assert_allclose(xyz[:, :2], waypoints, atol=1e-6)
 
 
 def test_an_episode_cut_short_by_reset_is_still_written(tmp_path):

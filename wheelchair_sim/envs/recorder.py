@@ -1,12 +1,10 @@
 """A wrapper that records each episode of ``WheelchairNav-v0`` as a Rerun ``.rrd`` file.
 
-The chair, both paths, wheel speeds, odometry errors and events go through
-:func:`wheelchair_sim.rerun_bridge.log_trial`, the same view a scenario run gets. What only an
-environment has is logged here (the project's other Rerun calls are in the bridge):
-
-- ``world/waypoints``: the route's waypoints (static points) [m];
-- ``env/reward``: the reward of each step [-];
-- ``env/action/forward``, ``env/action/turn``: the joystick, clipped to [-1, 1] [-].
+The wrapper only collects the episode at the step rate; every Rerun call is in the bridge,
+:func:`wheelchair_sim.rerun_bridge.write_episode`: the chair, both paths, wheel speeds,
+odometry errors and events (the same view a scenario run gets), plus the route's waypoints
+(``world/waypoints``) [m], the reward of each step (``env/reward``) [-] and the joystick
+clipped to [-1, 1] (``env/action/forward``, ``env/action/turn``) [-].
 """
 
 from __future__ import annotations
@@ -147,54 +145,5 @@ class RerunEpisodeRecorder(gym.Wrapper):
             waypoints=self.env.unwrapped.waypoints,
         )
         path = self.folder / f"{self.name_prefix}-{self.episode:04d}.rrd"
-        write_episode(path, trace, self.env.unwrapped.twin.model, f"{path.stem}")
+        rerun_bridge.write_episode(path, trace, self.env.unwrapped.twin.model, path.stem)
         self.paths.append(path)
-
-
-def write_episode(path: Path, trace: EpisodeTrace, model: Any, recording_id: str) -> Path:
-    """Write one episode: the bridge's trial view plus waypoints, rewards and actions.
-
-    Args:
-        path: The ``.rrd`` file; its folder is created.
-        trace: The episode.
-        model: The MuJoCo model whose geoms draw the chair.
-        recording_id: Rerun recording id.
-
-    Returns:
-        ``path``.
-    """
-    import rerun as rr
-    import rerun.blueprint as rrb
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    layout = rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="chair, paths, waypoints"),
-            rrb.Vertical(
-                rrb.TimeSeriesView(origin="env/reward", name="reward [-]"),
-                rrb.TimeSeriesView(origin="env/action", name="joystick [-]"),
-                rrb.TimeSeriesView(origin="errors/position_m", name="odometry error [m]"),
-                rrb.TextLogView(origin="events", name="events"),
-            ),
-            column_shares=[3, 2],
-        ),
-        collapse_panels=True,
-    )
-    rec = rr.RecordingStream(rerun_bridge.APP_ID, recording_id=recording_id)
-    rec.save(path, default_blueprint=layout)
-    with rec:
-        rerun_bridge.log_trial(rec, trace, model)
-        xyz = np.column_stack([trace.waypoints, np.full(len(trace.waypoints), 0.02)])
-        rec.log("world/waypoints", rr.Points3D(xyz, radii=0.1, colors=[(30, 200, 60)]), static=True)
-        t_steps = trace.truth.t[1:]
-        if len(t_steps):
-            rerun_bridge.send(rec, "env/reward", t_steps, rr.Scalars.columns(scalars=trace.rewards))
-            for k, name in enumerate(("forward", "turn")):
-                rerun_bridge.send(
-                    rec,
-                    f"env/action/{name}",
-                    t_steps,
-                    rr.Scalars.columns(scalars=trace.actions[:, k]),
-                )
-    rec.disconnect()
-    return path

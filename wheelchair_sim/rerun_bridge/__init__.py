@@ -19,7 +19,9 @@ Long signals go in as columns (``send_columns``) with ``timedelta64[ns]`` times.
 ``RERUN=off`` in the environment (Rerun's own switch) disables all of it: :func:`write_recording`
 then writes no file and returns None, and :func:`recording_enabled` tells callers beforehand.
 
-The live helpers (:func:`open_live`, :func:`log_pose`) are in :mod:`._live` and re-exported here.
+The live helpers (:func:`open_live`, :func:`log_pose`) are in :mod:`._live`, and the Gymnasium
+episode recording (:func:`write_episode`: this view plus waypoints, rewards and joystick) is in
+:mod:`._episode`; both are re-exported here.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from wheelchair_sim.rerun_bridge._common import (
     blueprint,
     send,
 )
+from wheelchair_sim.rerun_bridge._episode import episode_blueprint, write_episode
 from wheelchair_sim.rerun_bridge._live import log_pose, open_live
 
 if TYPE_CHECKING:
@@ -57,12 +60,14 @@ __all__ = [
     "APP_ID",
     "TIMELINE",
     "blueprint",
+    "episode_blueprint",
     "error_series",
     "log_pose",
     "log_trial",
     "open_live",
     "recording_enabled",
     "send",
+    "write_episode",
     "write_recording",
     "write_trial",
 ]
