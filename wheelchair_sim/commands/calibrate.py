@@ -51,11 +51,31 @@ def _rpm_columns(result) -> tuple[list[float], ...]:
     return [r[3] for r in rows], [r[4] for r in rows], [r[1] for r in rows], [r[2] for r in rows]
 
 
+def check_out(out: Path) -> None:
+    """Fail before any simulation when the profile cannot be written to ``out``.
+
+    Raises:
+        ConfigError: ``out`` is a folder, is not a ``.toml`` file, or its folder cannot be made.
+    """
+    from odometry.errors import ConfigError
+
+    if out.is_dir():
+        raise ConfigError(f"--out {out}: is a folder; give a file, e.g. {out / 'calibrated.toml'}")
+    if out.suffix != ".toml":
+        # `run --profile paper` means the shipped profile, so a profile file needs its suffix.
+        raise ConfigError(f"--out {out}: must be a .toml file name")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"--out {out}: cannot create its folder: {exc.strerror or exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run both calibration scenarios, fit, write and re-load the profile."""
     import tomli_w
 
     from odometry.calibration import fit_heading_gain, fit_rpm_map, rpm_map_from_fits
+    from odometry.errors import ConfigError
     from odometry.profile import load_profile, profile_to_toml_dict
     from odometry.stages import HeadingGain
     from wheelchair_sim.runner import run_scenario
@@ -65,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
     if args.encoders:
         overrides["encoders.preset"] = args.encoders
     base = load_profile(args.profile)
+    check_out(args.out)
 
     sweep = load_scenario("tachometer-sweep", overrides)
     swept = run_scenario(sweep, profile=base, seed=args.seed, jobs=1)
@@ -99,8 +120,12 @@ def run(args: argparse.Namespace) -> int:
         f"{heading.mean_estimated_deg:.3f} deg = {heading.gain:.6f}",
         "",
     ]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text("\n".join(lines) + tomli_w.dumps(profile_to_toml_dict(profile)), "utf-8")
+    try:
+        args.out.write_text(
+            "\n".join(lines) + tomli_w.dumps(profile_to_toml_dict(profile)), "utf-8"
+        )
+    except OSError as exc:
+        raise ConfigError(f"--out {args.out}: cannot write: {exc.strerror or exc}") from None
     load_profile(args.out)  # what `run --profile` will do: fail here, not there
 
     print(swept.tables["rpm"].format())

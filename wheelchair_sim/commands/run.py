@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 NAME = "run"
@@ -15,26 +16,25 @@ HELP = (
 ORDER = 20
 
 
-def positive_int(text: str) -> int:
-    """An argparse type: a whole number >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
+def int_at_least(low: int) -> Callable[[str], int]:
+    """An argparse type: a whole number not below ``low``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
+        return value
+
+    parse.__name__ = f"int_at_least_{low}"
+    return parse
 
 
-def seed_int(text: str) -> int:
-    """An argparse type: a whole number >= 0."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be at least 0, got {value}")
-    return value
+#: argparse types: a count (trials, jobs) and a seed.
+positive_int = int_at_least(1)
+seed_int = int_at_least(0)
 
 
 def parse_set(items: list[str]) -> dict:
@@ -105,6 +105,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--no-recording", action="store_true", help="do not write the Rerun .rrd recording"
     )
+    parser.epilog = (
+        "Exit status: 0 when every output was written, 1 when one of them failed (the others "
+        "are kept), 2 for bad input (one line on stderr)."
+    )
 
 
 class Progress:
@@ -142,12 +146,31 @@ def default_out_dir(name: str) -> Path:
     return path
 
 
-class RecordingError(Exception):
-    """The bridge raised while writing the recording (the run's other outputs exist)."""
+def prepare_out_dir(out: Path) -> bool:
+    """Create the output folder before the run, so a bad ``--out`` fails at once.
+
+    Returns:
+        Whether the folder was created (rather than already there).
+
+    Raises:
+        ConfigError: When the folder cannot be created or written to.
+    """
+    import os
+
+    from odometry.errors import ConfigError
+
+    created = not out.exists()
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"--out {out}: cannot create the folder: {exc.strerror or exc}") from None
+    if not os.access(out, os.W_OK):
+        raise ConfigError(f"--out {out}: the folder is not writable")
+    return created
 
 
 def write_rrd(out: Path, result: object) -> Path | None:
-    """Write the Rerun recording through the bridge, if the bridge is installed."""
+    """Write the Rerun recording through the bridge (None when it is missing or RERUN=off)."""
     import importlib.util
 
     if importlib.util.find_spec("wheelchair_sim.rerun_bridge") is None:
@@ -157,47 +180,80 @@ def write_rrd(out: Path, result: object) -> Path | None:
         return None
     from wheelchair_sim.rerun_bridge import write_recording
 
-    try:
-        path = write_recording(out / f"{result.scenario.name}.rrd", result, trial=0)
-    except Exception as exc:  # the other outputs are written; say why this one is missing
-        print(f"warning: Rerun recording failed: {type(exc).__name__}: {exc}", file=sys.stderr)
-        raise RecordingError from exc
+    path = write_recording(out / f"{result.scenario.name}.rrd", result, trial=0)
     if path is None:
         print("note: no Rerun recording (RERUN=off)", file=sys.stderr)
     return path
 
 
+def write_all(result: object, out: Path, recording: bool) -> tuple[dict[str, Path], list[str]]:
+    """Write every output; one that fails is reported and never stops the others.
+
+    metrics.json comes first, so the numbers survive a failing plot or recording.
+
+    Returns:
+        The files written by role, and one line per output that failed.
+    """
+    from wheelchair_sim import outputs
+
+    files: dict[str, Path] = {}
+    failures: list[str] = []
+
+    def attempt(what: str, write: Callable[[], object]) -> object:
+        try:
+            return write()
+        except Exception as exc:  # any failure of one sink, said in one line
+            failures.append(f"{what} not written: {type(exc).__name__}: {exc}")
+            return None
+
+    files.update(
+        attempt("metrics.json", lambda: outputs.write_outputs(result, out, plot=False)) or {}
+    )
+    plot = attempt("path.png", lambda: outputs.write_path_png(out / "path.png", result))
+    if plot is not None:
+        files["plot"] = plot
+    if recording:
+        rrd = attempt("Rerun recording", lambda: write_rrd(out, result))
+        if rrd is not None:
+            files["recording"] = rrd
+    return files, failures
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run the scenario, print the report (or JSON) and write the outputs."""
+    """Run the scenario, write the outputs and print the report (or JSON).
+
+    Returns:
+        0 when every output was written, 1 when one failed (the others are kept, and the
+        results are still printed).
+    """
     import json
 
     from wheelchair_sim import outputs
-    from wheelchair_sim.runner import run_scenario
+    from wheelchair_sim.runner import resolve_profile, run_scenario
     from wheelchair_sim.scenario import load_scenario
 
     overrides = parse_set(args.set)
     if args.encoders:
         overrides["encoders.preset"] = args.encoders
     scenario = load_scenario(args.scenario, overrides)
+    profile = resolve_profile(args.profile, scenario)
     trials = args.trials or scenario.trials
-    result = run_scenario(
-        scenario,
-        profile=args.profile,
-        trials=trials,
-        seed=args.seed,
-        jobs=args.jobs,
-        progress=Progress(trials),
-    )
     out = args.out or default_out_dir(scenario.name)
-    files = outputs.write_outputs(result, out)
-    failed = False
-    if not args.no_recording:
-        try:
-            rrd = write_rrd(out, result)
-        except RecordingError:
-            failed, rrd = True, None
-        if rrd is not None:
-            files["recording"] = rrd
+    created = prepare_out_dir(out)
+    try:
+        result = run_scenario(
+            scenario,
+            profile=profile,
+            trials=trials,
+            seed=args.seed,
+            jobs=args.jobs,
+            progress=Progress(trials),
+        )
+    except BaseException:
+        if created and not any(out.iterdir()):
+            out.rmdir()  # leave no empty folder behind a run that produced nothing
+        raise
+    files, failures = write_all(result, out, recording=not args.no_recording)
     if args.json:
         doc = outputs.metrics_document(result)
         doc["out_dir"] = str(out)
@@ -206,5 +262,7 @@ def run(args: argparse.Namespace) -> int:
         print(outputs.format_report(result))
         tums = sum(1 for p in files.values() if p.suffix == ".tum")
         names = [files[k].name for k in ("metrics", "plot", "recording") if k in files]
-        print(f"outputs in {out}/: {', '.join(names)}, {tums} TUM trajectories")
-    return 1 if failed else 0
+        print(f"outputs in {out}/: {', '.join(names) or 'none'}, {tums} TUM trajectories")
+    for line in failures:
+        print(f"wheelchair-sim run: error: {line}", file=sys.stderr)
+    return 1 if failures else 0
