@@ -32,12 +32,14 @@ def test_importing_the_package_imports_neither_gymnasium_nor_mujoco():
     assert loaded == "[]"
 
 
-def test_gym_make_with_the_module_prefix_registers_and_builds_the_env():
-    # gym.make imports "wheelchair_sim.envs" after gymnasium, whose import registers the id.
+@pytest.mark.parametrize("module", ["wheelchair_sim", "wheelchair_sim.envs"])
+def test_gym_make_with_the_module_prefix_registers_and_builds_the_env(module):
+    # gym.make imports the module after gymnasium; importing wheelchair_sim imports
+    # wheelchair_sim.envs, whose import registers the id because gymnasium is loaded.
     shape = run(
-        """
+        f"""
         import gymnasium as gym
-        env = gym.make("wheelchair_sim.envs:WheelchairNav-v0")
+        env = gym.make("{module}:WheelchairNav-v0")
         obs, info = env.reset(seed=0)
         print(obs.shape, env.spec.id)
         """
