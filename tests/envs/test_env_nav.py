@@ -181,6 +181,29 @@ def test_the_square_is_driven_corner_by_corner_on_odometry():
     assert info["arrival_error_m"] == pytest.approx(math.hypot(info["true_x"], info["true_y"]))
 
 
+def test_the_route_moves_on_when_odometry_reaches_a_corner_not_the_truth():
+    # Both encoders 10% high, a 3 m square: odometry reaches the 0.3 m circle round the first
+    # corner (3, 0) at odom_x 2.7-2.83 m (one 0.13 m step) while the chair is truly at
+    # odom_x / 1.1 = 2.45-2.57 m, 0.43-0.55 m short. The observed goal must switch to the
+    # next corner (3, 3) at that step: what the agent sees follows odometry only.
+    error = 0.10
+    biased = EncoderErrors(
+        speed_error_knots_rad_s=(0.0,), left_speed_error=(error,), right_speed_error=(error,)
+    )
+    env = make(task="square", square_side_m=3.0, encoder_errors=biased)
+    obs, info = env.reset(seed=0)
+    np.testing.assert_array_equal(obs[6:8], [3.0, 0.0])
+    for _ in range(60):
+        obs, _, _, _, info = env.step(FULL_AHEAD)
+        if info["waypoint_index"] == 1:
+            break
+    np.testing.assert_array_equal(obs[6:8], [3.0, 3.0])
+    assert math.hypot(info["odom_x"] - 3.0, info["odom_y"]) <= 0.3
+    true_to_corner = math.hypot(info["true_x"] - 3.0, info["true_y"])
+    assert 0.4 <= true_to_corner <= 0.6
+    assert info["arrival_error_m"] == pytest.approx(true_to_corner)
+
+
 def test_time_limit_truncates_and_does_not_terminate():
     env = make(time_limit_s=0.5, goal=(20.0, 0.0))
     env.reset(seed=0)
