@@ -7,18 +7,22 @@ The paper's values are read here from the CSV files with the csv module, indepen
 from __future__ import annotations
 
 import contextlib
+import copy
 import csv
 import io
 import json
 import math
+import tomllib
 from pathlib import Path
 
 import pytest
 
 pytest.importorskip("mujoco")
 from wheelchair_sim.cli import main
+from wheelchair_sim.paper_notes import differences
 
-DATA = Path(__file__).resolve().parents[2] / "odometry" / "data"
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT / "odometry" / "data"
 TRIALS = 2
 
 
@@ -116,6 +120,71 @@ def test_square_end_points(outcome):
     assert sq["twin"]["paper+b"]["heading_gain"] == pytest.approx(90 / 28 / math.pi, abs=1e-4)
 
 
+def test_square_corners_are_the_csv(outcome):
+    report, _ = outcome
+    rows = read_csv("table3_square_path_m.csv")
+    corners = report["square"]["paper"]["corners"]
+    assert [c["corner"] for c in corners] == [r["corner"] for r in rows]
+    for c, r in zip(corners, rows, strict=True):
+        assert c["odometry"] == [float(r["odometry_x_m"]), float(r["odometry_y_m"])]
+        assert c["actual"] == [float(r["actual_x_m"]), float(r["actual_y_m"])]
+
+
+def test_measuring_windows_are_the_scenarios(outcome):
+    report, _ = outcome
+    # Each row averages the settled part of its step: duration_s - settle_s from the files.
+    for table, name, key in (
+        ("table1", "tachometer-sweep", "steps"),
+        ("table2", "wheel-discrepancy", "segments"),
+    ):
+        with open(ROOT / "scenarios" / f"{name}.toml", "rb") as f:
+            steps = tomllib.load(f)["driver"][key]
+        expected = [s["duration_s"] - s["settle_s"] for s in steps]
+        assert [r["twin_window_s"] for r in report[table]] == pytest.approx(expected, abs=0.03)
+
+
+def note(notes: list[str], start: str) -> str:
+    (found,) = [n for n in notes if n.startswith(start)]
+    return found
+
+
+def test_the_verdicts_follow_the_numbers(outcome):
+    report, _ = outcome
+    report = copy.deepcopy(report)
+    del report["differences"]
+    paper_end = report["square"]["paper"]["end_norm_m"]
+    for end, word in ((paper_end - 0.1, "closer to"), (paper_end + 0.1, "further from")):
+        report["square"]["twin"]["default"]["end_norm_m"] = end
+        assert word in note(differences(report), "Square, default profile:")
+    for flag in (True, False):
+        for h in report["turns"]["hypotheses"].values():
+            h["lands_near_paper"] = h["within_paper_range"] = flag
+        text = note(differences(report), "Turn trials")
+        assert ("of the paper's: (a), (b), (a+b);" in text) is flag
+        assert ("of the paper's: none of them;" in text) is not flag
+
+
+def test_the_rpm_map_note_is_the_map_in_paper_toml(outcome):
+    report, _ = outcome
+    with open(ROOT / "odometry" / "profiles" / "paper.toml", "rb") as f:
+        rpm = tomllib.load(f)["rpm_map"]
+    geometry = report["square"]["geometry"]
+    # Both wheels forward: each gets its intercept added, so the yaw rate gains
+    # (right - left) intercept [rad/s] * r / b; in place the left wheel runs backward and
+    # the two intercepts add: (right + left) * r / b.
+    r_over_b = geometry["radius_m"] / geometry["separation_m"]
+    to_rad_s = 2 * math.pi / 60
+    straight = math.degrees(
+        (rpm["right_offset_rpm"] - rpm["left_offset_rpm"]) * to_rad_s * r_over_b
+    )
+    in_place = math.degrees(
+        (rpm["right_offset_rpm"] + rpm["left_offset_rpm"]) * to_rad_s * r_over_b
+    )
+    text = note(report["differences"], "Square, default profile with the Table I rpm map")
+    assert f"{straight:+.2f} deg/s whenever both wheels roll forward" in text
+    assert f"{in_place:+.2f} deg/s more in every turn in place" in text
+
+
 def test_out_files_and_text(outcome):
     report, out = outcome
     assert json.loads((out / "paper.json").read_text("utf-8")) == report
@@ -123,3 +192,13 @@ def test_out_files_and_text(outcome):
     for heading in ("Table I", "Table II", "Turn trials", "Table III", "Where they differ"):
         assert heading in text
     assert report["differences"] and all(isinstance(n, str) for n in report["differences"])
+
+
+def test_a_bad_out_folder_is_one_line_before_the_run(tmp_path, capsys):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("", "utf-8")
+    # A file where the folder should be: refused at once (exit 2), nothing simulated.
+    assert main(["paper", "--trials", "1", "--out", str(blocker)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--out" in err[0] and "a-file" in err[0]
+    assert "running" not in err[0]

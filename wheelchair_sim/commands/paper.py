@@ -56,14 +56,14 @@ def _turn_rows(turns: dict) -> list[list[str]]:
     for stat in ("mean", "std", "min", "max"):
         cells = [turns["paper"][f"{stat}_deg"], *(hyp[k][f"{stat}_deg"] for k in keys)]
         rows.append([stat, *(_num(c, 1) for c in cells)])
-    near = ["-", *("yes" if hyp[k]["lands_near_paper"] else "no" for k in keys)]
-    rows.append(["near paper", *near])
+    for label, key in (("near paper", "lands_near_paper"), ("in range", "within_paper_range")):
+        rows.append([label, "-", *("yes" if hyp[k][key] else "no" for k in keys)])
     return rows
 
 
 def format_report(report: dict) -> str:
     """The side-by-side report as text."""
-    from wheelchair_sim.paper import differences
+    from wheelchair_sim.paper_notes import differences
 
     s = report["settings"]
     out = [
@@ -74,6 +74,7 @@ def format_report(report: dict) -> str:
     rows = [
         [
             _num(r["tachometer_rpm"], 0),
+            _num(r["twin_true_rpm"], 1),
             _num(r["paper_right_rpm"], 0),
             _num(r["twin_right_rpm"], 1),
             _num(r["paper_left_rpm"], 0),
@@ -81,7 +82,7 @@ def format_report(report: dict) -> str:
         ]
         for r in report["table1"]
     ]
-    header = ["tachometer [rpm]", "paper R", "twin R", "paper L", "twin L"]
+    header = ["tachometer [rpm]", "twin true", "paper R", "twin R", "paper L", "twin L"]
     out += [_grid("Table I: encoder rpm, wheels free on a stand", header, rows), ""]
     rows = []
     for r in report["table2"]:
@@ -104,7 +105,8 @@ def format_report(report: dict) -> str:
         "before any heading gain [deg]"
     )
     out += [_grid(title, header, _turn_rows(turns))]
-    out += [f"  {k}: {v['models']}" for k, v in turns["hypotheses"].items()]
+    out += [f"  {k}: {v['models']} ({v['stages']})" for k, v in turns["hypotheses"].items()]
+    out += ["  near paper: mean within two standard errors; in range: every trial within it"]
     out += [""]
     sq = report["square"]
     variants = list(sq["twin"])
@@ -117,34 +119,59 @@ def format_report(report: dict) -> str:
             c = corners[k]["odometry"] if k < len(corners) else None
             cells.append("-" if c is None else f"({c[0]:.2f}, {c[1]:.2f})")
         rows.append(cells)
-    ends = [
-        f"{sq['paper']['end_norm_m']:.2f}",
-        *(f"{sq['twin'][v]['end_norm_m']:.2f}" for v in variants),
-    ]
-    rows.append(["end error [m]", "", *ends])
+    ends = [sq["paper"], *(sq["twin"][v] for v in variants)]
+    rows.append(
+        ["end dx, dy [m]", "", *(f"({e['end_dx_m']:+.2f}, {e['end_dy_m']:+.2f})" for e in ends)]
+    )
+    rows.append(["end error [m]", "", *(f"{e['end_norm_m']:.2f}" for e in ends)])
     header = ["corner", "actual", "paper", *(f"twin {v}" for v in variants)]
     out += [_grid("Table III: the 6 x 6 m square, odometry at each corner [m]", header, rows)]
+    out += [f"  {v}: {sq['twin'][v]['stages']}" for v in variants]
     out += ["", "Where they differ and why:"]
     out += [f"- {note}" for note in report.get("differences") or differences(report)]
     return "\n".join(out)
 
 
+#: What each step of :func:`wheelchair_sim.paper.run_paper` runs, for the progress lines.
+_STEPS = {
+    "table1": "Table I (tachometer-sweep)",
+    "table2": "Table II (wheel-discrepancy)",
+    "turns": "the turn trials (turn-90)",
+    "square": "Table III (square-6x6, four profiles)",
+}
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run the experiments and print the side-by-side report (or JSON)."""
+    """Run the experiments and print the side-by-side report (or JSON).
+
+    Returns:
+        0 when everything was written, 1 when a file in ``--out`` could not be (the report is
+        still printed).
+    """
     import json
 
-    from wheelchair_sim.paper import differences, run_paper
+    from wheelchair_sim.commands.run import prepare_out_dir
+    from wheelchair_sim.paper import run_paper
+    from wheelchair_sim.paper_notes import differences
+
+    if args.out:
+        prepare_out_dir(args.out)  # a bad --out fails before the run, in one line
 
     def progress(step: str) -> None:
         if not args.json:
-            print(f"running {step} ...", file=sys.stderr, flush=True)
+            print(f"running {_STEPS.get(step, step)} ...", file=sys.stderr, flush=True)
 
     report = run_paper(trials=args.trials, seed=args.seed, jobs=args.jobs, progress=progress)
     report["differences"] = differences(report)
     text = format_report(report)
     print(json.dumps(report, indent=2) if args.json else text)
-    if args.out:
-        args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "paper.json").write_text(json.dumps(report, indent=2) + "\n", "utf-8")
-        (args.out / "paper.txt").write_text(text + "\n", "utf-8")
-    return 0
+    if not args.out:
+        return 0
+    code = 0
+    for name, content in (("paper.json", json.dumps(report, indent=2)), ("paper.txt", text)):
+        try:
+            (args.out / name).write_text(content + "\n", "utf-8")
+        except OSError as exc:
+            print(f"wheelchair-sim paper: error: {name} not written: {exc}", file=sys.stderr)
+            code = 1
+    return code
