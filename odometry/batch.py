@@ -14,7 +14,7 @@ import numpy as np
 from odometry.errors import ConfigError
 from odometry.estimator import Pose
 from odometry.geometry import ChairGeometry
-from odometry.integrators import integrate
+from odometry.integrators import integrate_from_start
 from odometry.kinematics import forward
 from odometry.profile import Profile
 from odometry.trajectory import Trajectory
@@ -27,10 +27,13 @@ def _epoch_starts(epoch: np.ndarray) -> np.ndarray:
 
 
 def _accepted(t: np.ndarray) -> np.ndarray:
-    """Mask of samples whose time exceeds every earlier one of the segment (finite only)."""
+    """Mask of samples whose time exceeds every earlier accepted one of the segment."""
     # The last accepted time is the running maximum of all earlier times, since a skipped
-    # sample is never above it; fmax ignores NaN like the streaming comparison does.
-    earlier = np.fmax.accumulate(np.concatenate(([-np.inf], t[:-1])))
+    # sample is never above it; fmax ignores NaN like the streaming comparison does. A +inf
+    # time is skipped without becoming the last accepted time, so it must not enter the
+    # maximum (it would reject the rest of the epoch, which the streaming estimator accepts).
+    finite_or_nan = np.where(t == np.inf, -np.inf, t)
+    earlier = np.fmax.accumulate(np.concatenate(([-np.inf], finite_or_nan[:-1])))
     return (t > earlier) & (t != np.inf)
 
 
@@ -47,8 +50,13 @@ def _segment_ticks(
     A ``closed`` epoch (a later one follows) ends with a tick at its last accepted sample, as
     the streaming estimator closes an epoch when the next one starts.
     """
-    ok = _accepted(t)
-    ta, la, ra = t[ok], left[ok], right[ok]
+    if t.shape[0] and t[0] > -np.inf and t[-1] < np.inf and np.all(t[1:] > t[:-1]):
+        # The usual stream (strictly increasing, finite; NaN fails the comparison): every
+        # sample is accepted and the three boolean gathers are not needed.
+        ta, la, ra = t, left, right
+    else:
+        ok = _accepted(t)
+        ta, la, ra = t[ok], left[ok], right[ok]
     if ta.shape[0] == 0:
         return None
     window = profile.speed.kind == "window"
@@ -125,7 +133,9 @@ def estimate_batch(
         if seg is not None:
             parts.append(seg)
     t0 = parts[0][0] if parts else start.t
-    if parts:
+    if len(parts) == 1:
+        tt, dt, wl, wr = parts[0][1:]
+    elif parts:
         tt, dt, wl, wr = (np.concatenate([p[i] for p in parts]) for i in range(1, 5))
     else:
         tt = dt = wl = wr = np.empty(0)
@@ -135,7 +145,7 @@ def estimate_batch(
     g = geometry
     v, omega = forward(wl, wr, g.left_radius_m, g.right_radius_m, g.separation_m)
     dtheta = profile.heading_gain.gain * (omega * dt)
-    x, y, th = integrate(
+    x, y, th = integrate_from_start(
         profile.integrator.method,
         start.x,
         start.y,
@@ -144,11 +154,9 @@ def estimate_batch(
         dtheta,
         profile.integrator.small_angle_rad,
     )
-    return Trajectory.from_unwrapped(
-        np.concatenate(([t0], tt)),
-        np.concatenate(([start.x], x)),
-        np.concatenate(([start.y], y)),
-        np.concatenate(([start.heading_unwrapped], th)),
-        np.concatenate(([0.0], v)),
-        np.concatenate(([0.0], dtheta / dt)),
-    )
+    n = tt.shape[0] + 1
+    t_out, v_out, omega_out = np.empty(n), np.empty(n), np.empty(n)
+    t_out[0], v_out[0], omega_out[0] = t0, 0.0, 0.0
+    t_out[1:], v_out[1:] = tt, v
+    np.divide(dtheta, dt, out=omega_out[1:])
+    return Trajectory.from_unwrapped(t_out, x, y, th, v_out, omega_out)

@@ -1,6 +1,7 @@
 """The batch estimator agrees with the streaming one, on any stream."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -30,8 +31,9 @@ PROFILES = {
     ),
 }
 
+BAD_TIMES = {"nan": math.nan, "inf": math.inf, "-inf": -math.inf}
 step = st.tuples(
-    st.sampled_from(["move"] * 12 + ["repeat", "back", "reboot"]),
+    st.sampled_from(["move"] * 12 + ["repeat", "back", "reboot", "epoch-back", *BAD_TIMES]),
     st.floats(1e-4, 0.3),  # time step [s]
     st.integers(-400, 400),  # left counts
     st.integers(-400, 400),  # right counts
@@ -39,17 +41,30 @@ step = st.tuples(
 
 
 def build(steps):
-    """Arrays of a stream with repeated and backward times and reboots (time and counts reset)."""
+    """Arrays of a stream with repeated, backward and non-finite times and reboots.
+
+    A reboot restarts time and counts; "epoch-back" goes back to the previous epoch number,
+    which is a new epoch too (any change of the epoch value is one).
+    """
     t, left, right, epoch = [0.0], [0], [0], [0]
     for kind, dt, dl, dr in steps:
-        if kind == "reboot":
+        if kind in ("reboot", "epoch-back"):
             t.append(dt)
             left.append(dl)
             right.append(dr)
-            epoch.append(epoch[-1] + 1)
+            epoch.append(epoch[-1] + (1 if kind == "reboot" else -1))
             continue
+        if kind in BAD_TIMES:
+            # Skipped by both estimators; the later samples must still be judged against the
+            # last accepted time, not against this one.
+            t.append(BAD_TIMES[kind])
+            left.append(left[-1] + dl)
+            right.append(right[-1] + dr)
+            epoch.append(epoch[-1])
+            continue
+        last = next(v for v in reversed(t) if math.isfinite(v))
         shift = {"move": dt, "repeat": 0.0, "back": -dt}[kind]
-        t.append(t[-1] + shift)
+        t.append(last + shift)
         left.append(left[-1] + dl)
         right.append(right[-1] + dr)
         epoch.append(epoch[-1])
@@ -106,3 +121,19 @@ def test_empty_and_single_sample_streams():
 def test_arrays_of_different_lengths_are_rejected():
     with pytest.raises(ConfigError, match="1-D arrays of one length"):
         estimate_batch(np.zeros(3), np.zeros(3), np.zeros(2), np.zeros(3), DEFAULT)
+
+
+def test_an_infinite_time_does_not_hide_the_rest_of_the_epoch():
+    # Counts 0, 1000, (2000 at t = inf: skipped), 3000, 4000 at every-sample updates. Both
+    # estimators skip the inf sample and accept 0.2 and 0.3 s: 4,000 counts in all, each
+    # 2 pi * 0.15 m / 12,000 of rim travel, x = 4,000 * 2 pi * 0.15 / 12,000 = 0.1 pi m.
+    arrays = (
+        np.array([0.0, 0.1, math.inf, 0.2, 0.3]),
+        np.array([0, 1000, 2000, 3000, 4000]),
+        np.array([0, 1000, 2000, 3000, 4000]),
+        np.zeros(5, dtype=int),
+    )
+    profile = PROFILES["default-every-sample"]
+    stream = assert_agree(arrays, profile)
+    np.testing.assert_array_equal(stream.t, [0.0, 0.1, 0.2, 0.3])
+    assert stream.x[-1] == pytest.approx(0.1 * math.pi, abs=1e-12)
