@@ -134,25 +134,64 @@ def integrate(
     Returns:
         ``(x, y, theta)`` after each step, each of shape (N,) [m, m, rad unwrapped].
     """
+    x, y, theta = integrate_from_start(method, x0, y0, theta0, ds, dtheta, small_angle_rad)
+    return x[1:], y[1:], theta[1:]
+
+
+def integrate_from_start(
+    method: str,
+    x0: float,
+    y0: float,
+    theta0: float,
+    ds: np.ndarray,
+    dtheta: np.ndarray,
+    small_angle_rad: float = SMALL_ANGLE_RAD,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`integrate` with the start pose as the first row (no copy to prepend it).
+
+    Args:
+        method: ``"euler"``, ``"midpoint"`` or ``"exact_arc"``.
+        x0: Start x [m].
+        y0: Start y [m].
+        theta0: Start heading [rad] (unwrapped).
+        ds: Distance of each step [m], shape (N,).
+        dtheta: Heading change of each step [rad], shape (N,).
+        small_angle_rad: Exact-arc fallback threshold [rad].
+
+    Returns:
+        ``(x, y, theta)`` at the start and after each step, each of shape (N + 1,)
+        [m, m, rad unwrapped].
+    """
     ds = np.asarray(ds, dtype=np.float64)
     dtheta = np.asarray(dtheta, dtype=np.float64)
+    n = ds.shape[0]
     # Sequential cumulative sums (np.cumsum is not pairwise) reproduce the streaming
-    # estimator's `theta += dtheta` bit for bit.
-    theta = np.cumsum(np.concatenate(([theta0], dtheta)))
+    # estimator's `theta += dtheta` and `x += dx` bit for bit; each runs in place in a buffer
+    # holding the start value first.
+    theta = _running_sum(theta0, dtheta)
     th0 = theta[:-1]
+    # x and y hold the start value, then each step's displacement, then the running sum.
+    x, y = np.empty(n + 1), np.empty(n + 1)
+    x[0], y[0] = x0, y0
+    dx, dy = x[1:], y[1:]
     if method == "euler":
-        dx, dy = ds * np.cos(th0), ds * np.sin(th0)
+        np.multiply(ds, np.cos(th0), out=dx)
+        np.multiply(ds, np.sin(th0), out=dy)
     elif method == "midpoint":
         mid = th0 + dtheta / 2.0
-        dx, dy = ds * np.cos(mid), ds * np.sin(mid)
+        np.multiply(ds, np.cos(mid), out=dx)
+        np.multiply(ds, np.sin(mid), out=dy)
     elif method == "exact_arc":
         # One sine and cosine per pose instead of two per step; the few small-angle steps are
-        # then redone as midpoint steps.
+        # then redone as midpoint steps. radius * (cos0 - cos1) is exactly
+        # -(radius * (cos1 - cos0)), the streaming step's term.
         sin_th, cos_th = np.sin(theta), np.cos(theta)
         with np.errstate(divide="ignore", invalid="ignore"):
-            radius = ds / dtheta
-            dx = radius * (sin_th[1:] - sin_th[:-1])
-            dy = -(radius * (cos_th[1:] - cos_th[:-1]))
+            radius = np.divide(ds, dtheta)
+            np.subtract(sin_th[1:], sin_th[:-1], out=dx)
+            np.multiply(radius, dx, out=dx)
+            np.subtract(cos_th[:-1], cos_th[1:], out=dy)
+            np.multiply(radius, dy, out=dy)
         small = np.flatnonzero(np.abs(dtheta) < small_angle_rad)
         if small.size:
             mid = th0[small] + dtheta[small] / 2.0
@@ -160,9 +199,17 @@ def integrate(
             dy[small] = ds[small] * np.sin(mid)
     else:
         raise ConfigError(f"integrator.method must be one of {METHODS}, got {method!r}")
-    x = np.cumsum(np.concatenate(([x0], dx)))[1:]
-    y = np.cumsum(np.concatenate(([y0], dy)))[1:]
-    return x, y, theta[1:]
+    np.cumsum(x, out=x)
+    np.cumsum(y, out=y)
+    return x, y, theta
+
+
+def _running_sum(start: float, steps: np.ndarray) -> np.ndarray:
+    """``[start, start + steps[0], ...]``, summed left to right, shape (N + 1,)."""
+    out = np.empty(steps.shape[0] + 1)
+    out[0] = start
+    out[1:] = steps
+    return np.cumsum(out, out=out)
 
 
 @dataclass(frozen=True, slots=True)

@@ -237,7 +237,18 @@ def wrap_heading(theta_rad: float) -> float:
 def wrap_heading_array(theta_rad: np.ndarray) -> np.ndarray:
     """Array form of :func:`wrap_heading` [rad]."""
     theta_rad = np.asarray(theta_rad, dtype=np.float64)
-    # np.remainder is several times slower than this explicit form.
-    wrapped = theta_rad - _TWO_PI * np.ceil((theta_rad - np.pi) / _TWO_PI)
-    wrapped = np.where(wrapped <= -np.pi, wrapped + _TWO_PI, wrapped)
-    return np.where(wrapped > np.pi, wrapped - _TWO_PI, wrapped)
+    # The operations of wrap_heading, in one buffer (np.remainder and np.where are several
+    # times slower; the batch estimator wraps every pose).
+    wrapped = np.empty_like(theta_rad)
+    np.subtract(theta_rad, np.pi, out=wrapped)
+    np.divide(wrapped, _TWO_PI, out=wrapped)
+    np.ceil(wrapped, out=wrapped)
+    np.multiply(wrapped, _TWO_PI, out=wrapped)
+    np.subtract(theta_rad, wrapped, out=wrapped)
+    low = wrapped <= -np.pi
+    if low.any():
+        np.add(wrapped, _TWO_PI, out=wrapped, where=low)
+    high = wrapped > np.pi
+    if high.any():
+        np.subtract(wrapped, _TWO_PI, out=wrapped, where=high)
+    return wrapped
