@@ -81,12 +81,15 @@ class Driver:
         self.phases: list[Phase] = []
         #: ``(t [s], (x, y))`` of each mark reached, for the corner table.
         self.corners: list[tuple[float, tuple[float, float]]] = []
+        #: Whether the whole script ran (False when the trial's time limit cut it short).
+        self.finished = False
 
     def script(self, twin: Any) -> Iterator[None]:
         """The whole drive; yields once per control period after commanding it."""
         yield from self.hold(twin, self.start_delay_s)
         yield from self.body(twin)
         yield from self.hold(twin, self.spec.end_stop_s)
+        self.finished = True
         self.events.append((twin.time, "script finished"))
 
     def body(self, twin: Any) -> Iterator[None]:

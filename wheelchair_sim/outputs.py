@@ -16,7 +16,9 @@ import statistics
 from pathlib import Path
 from typing import Any
 
+from odometry import paper_data
 from odometry.export import write_tum
+from wheelchair_sim.tables import is_paper_square
 
 
 def _stats(values: list[float]) -> dict[str, float] | None:
@@ -89,42 +91,23 @@ def write_path_png(path: Path, result: Any) -> Path:
     fig = Figure(figsize=(6.4, 6.0), dpi=110)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
+    paths = (
+        ("truth", {"color": "tab:green"}, "actual path"),
+        ("estimate", {"color": "tab:red", "ls": "--"}, "estimated path (odometry)"),
+    )
     for k, trial in enumerate(result.trials):
-        first = k == 0
-        style = {"lw": 2.0 if first else 0.8, "alpha": 1.0 if first else 0.35}
-        ax.plot(
-            trial.truth.x,
-            trial.truth.y,
-            color="tab:green",
-            label="actual path" if first else None,
-            **style,
-        )
-        ax.plot(
-            trial.estimate.x,
-            trial.estimate.y,
-            color="tab:red",
-            ls="--",
-            label="estimated path (odometry)" if first else None,
-            **style,
-        )
+        width = {"lw": 2.0, "alpha": 1.0} if k == 0 else {"lw": 0.8, "alpha": 0.35}
+        for role, style, label in paths:
+            traj = getattr(trial, role)
+            ax.plot(traj.x, traj.y, label=label if k == 0 else None, **style, **width)
+    marks = (
+        ("actual", {"color": "tab:green", "marker": "o"}, "actual at each mark"),
+        ("odometry", {"color": "tab:red", "marker": "x"}, "odometry at each mark"),
+    )
     corners = result.trials[0].corners
-    if corners:
-        ax.scatter(
-            [c["actual"][0] for c in corners],
-            [c["actual"][1] for c in corners],
-            color="tab:green",
-            marker="o",
-            zorder=3,
-            label="actual at each mark",
-        )
-        ax.scatter(
-            [c["odometry"][0] for c in corners],
-            [c["odometry"][1] for c in corners],
-            color="tab:red",
-            marker="x",
-            zorder=3,
-            label="odometry at each mark",
-        )
+    for key, style, label in marks if corners else ():
+        xy = [c[key] for c in corners]
+        ax.scatter([p[0] for p in xy], [p[1] for p in xy], zorder=3, label=label, **style)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -176,6 +159,14 @@ def format_report(result: Any) -> str:
         f"process{'es' if result.jobs > 1 else ''}",
         "",
     ]
+    cut = sum(1 for t in result.trials if not t.metrics["completed"])
+    if cut:
+        lines += [
+            f"warning: {cut} of {n} trial{'s' if n > 1 else ''} reached the time limit "
+            f"(max_duration_s = {sc.max_duration_s:g} s) before the script finished: "
+            "the numbers below are of a partial run",
+            "",
+        ]
     for table in result.tables.values():
         lines += [table.format(), ""]
     s = summary(result)
@@ -202,6 +193,13 @@ def format_report(result: Any) -> str:
             f"dx mean {ep['dx']['mean']:+.3f} m, dy mean {ep['dy']['mean']:+.3f} m; "
             f"heading mean {hd['mean']:+.2f} deg"
         )
-    if "corners" in result.tables:
-        lines.append("paper (Table III): end-point error dx -0.47 m, dy +0.38 m, |e| 0.60 m")
+    if "corners" in result.tables and is_paper_square(
+        [c["mark"] for c in result.trials[0].corners]
+    ):
+        paper = paper_data.table3_square_path_m()
+        dx, dy = paper.odometry_xy_m[-1] - paper.actual_xy_m[-1]
+        lines.append(
+            f"paper (Table III): end-point error dx {dx:+.2f} m, dy {dy:+.2f} m, "
+            f"|e| {math.hypot(dx, dy):.2f} m"
+        )
     return "\n".join(lines)

@@ -24,6 +24,7 @@ __all__ = [
     "RunResult",
     "SampleArrays",
     "TrialResult",
+    "available_cores",
     "resolve_profile",
     "run_scenario",
     "run_trial",
@@ -36,6 +37,13 @@ def seed_for(seed: int, trial: int) -> int:
     """The seed of trial ``trial`` of a run with base seed ``seed`` (independent streams)."""
     state = np.random.SeedSequence(entropy=seed, spawn_key=(trial,)).generate_state(1)
     return int(state[0])
+
+
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity, not the machine's count)."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0)) or 1
+    return os.cpu_count() or 1
 
 
 def resolve_profile(profile: Profile | str | os.PathLike | None, scenario: Scenario) -> Profile:
@@ -215,8 +223,8 @@ def run_scenario(
             for the scenario's own.
         trials: Number of trials (default: the scenario's).
         seed: Base seed (default: the scenario's); trial i runs with ``seed_for(seed, i)``.
-        jobs: Worker processes (default ``os.cpu_count()``, capped at the trials); 1 runs the
-            trials in this process.
+        jobs: Worker processes (default: :func:`available_cores`, capped at the trials); 1
+            runs the trials in this process.
         progress: Called as ``progress(done, total)`` after each trial.
 
     Returns:
@@ -233,7 +241,7 @@ def run_scenario(
     base = scenario.seed if seed is None else seed
     if n < 1:
         raise ConfigError(f"trials must be at least 1, got {n}")
-    workers = min(n, jobs if jobs is not None else (os.cpu_count() or 1))
+    workers = min(n, jobs if jobs is not None else available_cores())
     if workers < 1:
         raise ConfigError(f"jobs must be at least 1, got {jobs}")
     tasks = [(scenario, prof, i, seed_for(base, i)) for i in range(n)]

@@ -47,6 +47,7 @@ Schema (every key is checked; an unknown key, a wrong type or an impossible valu
 
 from __future__ import annotations
 
+import functools
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -95,6 +96,14 @@ class Scenario:
     driver: DriverSpec
     profile: str = "default"
     raw: dict = field(default_factory=dict, repr=False, compare=False)
+
+
+@functools.cache
+def physics_step_s() -> float:
+    """The chair model's physics time step [s] (the MJCF's ``<option timestep>``)."""
+    from wheelchair_sim.model import ChairVariant, build_spec
+
+    return float(build_spec(ChairVariant()).option.timestep)
 
 
 def list_scenarios() -> list[str]:
@@ -203,10 +212,18 @@ def scenario_from_dict(
     if given_name != name:
         raise top.error("name", f"must match the file name {name!r}, got {given_name!r}")
     description = top.string("description")
+    if not description.strip() or "\n" in description:
+        raise top.error("description", "must be one non-empty line (it is what `list` shows)")
     trials = top.integer("trials", 1, low=1)
     seed = top.integer("seed", 0, low=0)
     max_duration = top.number("max_duration_s", 300.0, low=0.0, low_open=True, unit="s")
     control_dt = top.number("control_dt_s", 0.02, low=0.0, low_open=True, high=1.0, unit="s")
+    steps = control_dt / physics_step_s()
+    if steps < 1 - 1e-6 or abs(steps - round(steps)) > 1e-6:
+        raise top.error(
+            "control_dt_s",
+            f"must be a whole number of {physics_step_s():g} s physics steps, got {control_dt:g}",
+        )
 
     driver_table = top.table("driver", required=True)
     driver = read_driver(driver_table)

@@ -111,7 +111,8 @@ def trial_metrics(
         ``(corners, metrics)``: corners as ``{"odometry", "actual", "mark"}`` dicts [m]; the
         metrics with ``endpoint_error_m`` {dx, dy, norm} [m], ``heading_error_deg`` [deg],
         ``distance_m``, ``ate_rmse_m`` [m], ``relative_error_per_m`` [m/m],
-        ``drift_percent`` [%], ``duration_s`` [s], ``samples``, ``end_truth``,
+        ``drift_percent`` [%], ``duration_s`` [s], ``completed`` (the script ran to its end
+        before the time limit), ``samples``, ``end_truth``,
         ``end_estimate``, ``corners``, and ``phases`` (turns, wheel-speed runs, stand steps).
     """
     m = evaluate(estimate, truth)
@@ -138,6 +139,7 @@ def trial_metrics(
         "relative_error_per_m": _num(m.relative_error_per_m),
         "drift_percent": _num(m.drift_percent),
         "duration_s": float(truth.t[-1]),
+        "completed": bool(driver.finished),
         "samples": len(stream),
         "end_truth": _pose(truth, len(truth) - 1),
         "end_estimate": _pose(estimate, len(estimate) - 1),
