@@ -14,15 +14,19 @@ import argparse
 import time
 from collections.abc import Callable
 
+from wheelchair_sim.commands.run import positive_int
+
 NAME = "env"
 HELP = "Gymnasium env steps per second: one env, sync and async vector envs, vs. the bare twin."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Steps, rounds, number of vector sub-environments, encoder preset, odometry profile."""
-    parser.add_argument("--steps", type=int, default=500, help="env steps per measurement")
-    parser.add_argument("--repeat", type=int, default=3, help="rounds; the fastest counts")
-    parser.add_argument("--num-envs", type=int, default=2, help="sub-environments per vector env")
+    parser.add_argument("--steps", type=positive_int, default=500, help="env steps per measurement")
+    parser.add_argument("--repeat", type=positive_int, default=3, help="rounds; the fastest counts")
+    parser.add_argument(
+        "--num-envs", type=positive_int, default=2, help="sub-environments per vector env"
+    )
     parser.add_argument("--encoders", default="realistic", help="encoder error preset")
     parser.add_argument("--profile", default="default", help="odometry profile")
 
@@ -83,13 +87,12 @@ def run(args: argparse.Namespace) -> int:
         (f"async vector env x{n}", n, _env_loop(vecs["async"], vec_actions)),
     ]
     best = [float("inf")] * len(setups)
-    for _ in range(max(1, args.repeat)):
+    for _ in range(args.repeat):
         for i, (_, _, measure) in enumerate(setups):
             best[i] = min(best[i], measure())
-    start = time.perf_counter()
-    for seed in range(5):
-        env.reset(seed=seed)
-    reset_ms = (time.perf_counter() - start) / 5 * 1e3
+    reuse_ms = _reset_ms(env, [None] * 6)
+    # Alternating floors changes the chair variant at every reset: each one rebuilds the twin.
+    rebuild_ms = _reset_ms(env, [{"floor": f} for f in ("vinyl", "default") * 3])
     env.close()
     for envs in vecs.values():
         envs.close()
@@ -104,7 +107,15 @@ def run(args: argparse.Namespace) -> int:
         rate = steps * width / wall
         print(f"{name:34s} {rate:10.0f} {rate * dt:15.1f} {rate / single_rate:10.2f}x")
     print(
-        f"reset: {reset_ms:.1f} ms (the twin is rebuilt at each reset when the encoders draw "
-        "random numbers, so that the seed reaches them)"
+        f"reset: {reuse_ms:.1f} ms with the same chair (twin reused, encoders reseeded), "
+        f"{rebuild_ms:.1f} ms when reset options change the chair (twin rebuilt)"
     )
     return 0
+
+
+def _reset_ms(env, options: list) -> float:
+    """Mean wall time of seeded resets with the given options [ms]."""
+    start = time.perf_counter()
+    for seed, opts in enumerate(options):
+        env.reset(seed=seed, options=opts)
+    return (time.perf_counter() - start) / len(options) * 1e3
