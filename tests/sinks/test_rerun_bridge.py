@@ -209,6 +209,25 @@ def test_wheels_spin_with_integrated_speed(recording):
     np.testing.assert_allclose(quat[-1][0], expected, atol=1e-5)
 
 
+def shadowed(path: Path) -> dict[str, set[str]]:
+    """Components logged both static and over time on one entity, per entity."""
+    static: dict[str, set[str]] = {}
+    temporal: dict[str, set[str]] = {}
+    for c in RrdReader(path).stream():
+        names = {n for n in c.to_record_batch().schema.names if ":" in n}
+        (static if c.is_static else temporal).setdefault(c.entity_path, set()).update(names)
+    both = {e: static[e] & temporal.get(e, set()) for e in static}
+    return {e: names for e, names in both.items() if names}
+
+
+def test_nothing_moving_is_shadowed_by_static_data(recording):
+    # Rerun shows static data in place of any temporal data of the same component on the same
+    # entity: a static wheel transform would hide the wheel's spin in the viewer.
+    path, _ = recording
+    assert shadowed(path) == {}
+    assert chunks(path, "world/chair/left\\ wheel", static=False)
+
+
 def test_wheel_speed_series(recording):
     path, _ = recording
     t, left = scalars(path, "wheel_speeds/left_rad_s")
@@ -287,6 +306,7 @@ def test_write_recording_end_to_end(tmp_path):
     wheels = [e for e in {c.entity_path for c in RrdReader(path).stream()} if "wheel" in e]
     assert any(e.endswith("left_wheel/cylinders") for e in wheels)
     assert any(e.endswith("right_wheel/cylinders") for e in wheels)
+    assert shadowed(path) == {}
     _, ql = column(path, "world/chair/left_wheel", "Transform3D:quaternion")
     _, qr = column(path, "world/chair/right_wheel", "Transform3D:quaternion")
     assert not np.allclose(ql[-1][0], qr[-1][0], atol=1e-3)

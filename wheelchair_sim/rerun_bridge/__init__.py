@@ -117,19 +117,21 @@ def write_trial(path: Path, trial: TrialResult, model: Any, *, recording_id: str
     path.parent.mkdir(parents=True, exist_ok=True)
     rec = rr.RecordingStream(APP_ID, recording_id=recording_id)
     rec.save(path, default_blueprint=blueprint())
-    with rec:
-        log_trial(rec, trial, model)
-    rec.disconnect()
+    try:
+        with rec:
+            log_trial(rec, trial, model)
+    finally:
+        rec.disconnect()  # flush what was logged, even on an error
     return path
 
 
 def log_trial(rec: rr.RecordingStream, trial: TrialResult, model: Any) -> None:
     """Log a whole trial into an open recording stream (see the module docstring)."""
     t_truth = np.asarray(trial.truth.t, dtype=float)
-    _model.log_chair(rec, model, t_truth, np.asarray(trial.body_pose, dtype=float))
-    _model.log_wheel_spin(rec, model, t_truth, np.asarray(trial.wheel_speeds, dtype=float))
+    wheel_speeds = np.asarray(trial.wheel_speeds, dtype=float)
+    _model.log_chair(rec, model, t_truth, np.asarray(trial.body_pose, dtype=float), wheel_speeds)
     _log_paths(rec, trial.truth, trial.estimate)
-    _log_wheel_speeds(rec, t_truth, np.asarray(trial.wheel_speeds, dtype=float))
+    _log_wheel_speeds(rec, t_truth, wheel_speeds)
     _log_errors(rec, trial.truth, trial.estimate)
     _log_events(rec, trial.events)
 

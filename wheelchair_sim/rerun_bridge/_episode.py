@@ -66,19 +66,21 @@ def write_episode(path: Path, trace: Any, model: Any, recording_id: str) -> Path
     path.parent.mkdir(parents=True, exist_ok=True)
     rec = rr.RecordingStream(APP_ID, recording_id=recording_id)
     rec.save(path, default_blueprint=episode_blueprint())
-    with rec:
-        log_trial(rec, trace, model)
-        waypoints = np.asarray(trace.waypoints, dtype=float).reshape(-1, 2)
-        xyz = np.column_stack([waypoints, np.full(len(waypoints), _WAYPOINT_LIFT_M)])
-        points = rr.Points3D(xyz, radii=_WAYPOINT_RADIUS_M, colors=[_WAYPOINT_RGB])
-        rec.log("world/waypoints", points, static=True)
-        t_steps = np.asarray(trace.truth.t, dtype=float)[1:]
-        if len(t_steps):
-            send(rec, "env/reward", t_steps, rr.Scalars.columns(scalars=trace.rewards))
-            actions = np.asarray(trace.actions, dtype=float)
-            for k, name in enumerate(("forward", "turn")):
-                entity = f"env/action/{name}"
-                rec.log(entity, rr.SeriesLines(names=[name]), static=True)
-                send(rec, entity, t_steps, rr.Scalars.columns(scalars=actions[:, k]))
-    rec.disconnect()
+    try:
+        with rec:
+            log_trial(rec, trace, model)
+            waypoints = np.asarray(trace.waypoints, dtype=float).reshape(-1, 2)
+            xyz = np.column_stack([waypoints, np.full(len(waypoints), _WAYPOINT_LIFT_M)])
+            points = rr.Points3D(xyz, radii=_WAYPOINT_RADIUS_M, colors=[_WAYPOINT_RGB])
+            rec.log("world/waypoints", points, static=True)
+            t_steps = np.asarray(trace.truth.t, dtype=float)[1:]
+            if len(t_steps):
+                send(rec, "env/reward", t_steps, rr.Scalars.columns(scalars=trace.rewards))
+                actions = np.asarray(trace.actions, dtype=float)
+                for k, name in enumerate(("forward", "turn")):
+                    entity = f"env/action/{name}"
+                    rec.log(entity, rr.SeriesLines(names=[name]), static=True)
+                    send(rec, entity, t_steps, rr.Scalars.columns(scalars=actions[:, k]))
+    finally:
+        rec.disconnect()  # flush what was logged, even on an error
     return path

@@ -122,17 +122,48 @@ def _log_geoms(rec: Any, entity: str, model: Any, geoms: list[int], pos: Any, qu
         rec.log(f"{entity}/{_TYPE_NAMES[gtype]}", arch, static=True)
 
 
-def log_chair(rec: Any, model: Any, t: np.ndarray, body_pose: np.ndarray) -> None:
-    """Static geoms of the chair (body frames) and the scene (world frame); chassis motion."""
+def _spinning_wheels(model: Any, paths: dict[int, str], n_times: int) -> list[tuple[int, int]]:
+    """(body, joint) of the two actuated hinge wheels, left first; empty when not drawn turning.
+
+    Left is the wheel further along the chassis' +y (REP-103: y left).
+    """
+    wheels = []
+    for a in range(model.actuator_trnid.shape[0]):
+        joint = int(model.actuator_trnid[a, 0])
+        driven = model.actuator_trntype[a] == _TRN_JOINT and model.jnt_type[joint] == _HINGE
+        if driven and int(model.jnt_bodyid[joint]) in paths:
+            wheels.append((int(model.jnt_bodyid[joint]), joint))
+    if len(wheels) != 2 or n_times < 2:
+        return []
+    return sorted(wheels, key=lambda bj: -float(model.body_pos[bj[0], 1]))
+
+
+def log_chair(
+    rec: Any, model: Any, t: np.ndarray, body_pose: np.ndarray, wheel_speeds: np.ndarray
+) -> None:
+    """Log the chair and the scene: static geoms, chassis motion, the drive wheels turning.
+
+    Args:
+        rec: The recording stream.
+        model: The ``mujoco.MjModel``; chair geoms go in body frames, the rest in the world.
+        t: Truth times [s], (N,).
+        body_pose: Chassis free-joint pose per time, (N, 7): x, y, z [m], qw, qx, qy, qz.
+        wheel_speeds: True left, right wheel speeds per time, (N, 2) [rad/s]; the wheels turn
+            by their trapezoid integral (a cheap, close look).
+    """
     import mujoco
     import rerun as rr
 
     root, paths = _chair_bodies(model)
+    wheels = _spinning_wheels(model, paths, len(t))
+    # Static data shadows temporal data of the same component (Rerun's rule): a body whose
+    # transform moves gets no static one, or the viewer would never show it turning.
+    moving = {body for body, _ in wheels}
     # Every geom that is not transparent: the chair's tyres and casters are collision geoms
     # (group 3) with no visual twin, and they are what shows the wheels turning.
     visible = [g for g in range(model.ngeom) if _geom_rgba(model, g)[3] > 0]
     for body, entity in paths.items():
-        if body != root:
+        if body != root and body not in moving:
             rec.log(
                 entity,
                 rr.Transform3D(
@@ -158,23 +189,20 @@ def log_chair(rec: Any, model: Any, t: np.ndarray, body_pose: np.ndarray) -> Non
             translation=body_pose[:, 0:3], quaternion=_wxyz_to_xyzw(body_pose[:, 3:7])
         ),
     )
+    _log_wheel_spin(rec, model, paths, wheels, t, wheel_speeds)
 
 
-def log_wheel_spin(rec: Any, model: Any, t: np.ndarray, wheel_speeds: np.ndarray) -> None:
-    """Turn the two actuated wheels by the integral of their true speeds (a cheap, close look)."""
+def _log_wheel_spin(
+    rec: Any,
+    model: Any,
+    paths: dict[int, str],
+    wheels: list[tuple[int, int]],
+    t: np.ndarray,
+    wheel_speeds: np.ndarray,
+) -> None:
+    """Turn each drive wheel about its joint axis by the trapezoid integral of its speed."""
     import rerun as rr
 
-    _, paths = _chair_bodies(model)
-    wheels = []
-    for a in range(model.actuator_trnid.shape[0]):
-        joint = int(model.actuator_trnid[a, 0])
-        driven = model.actuator_trntype[a] == _TRN_JOINT and model.jnt_type[joint] == _HINGE
-        if driven and int(model.jnt_bodyid[joint]) in paths:
-            wheels.append((int(model.jnt_bodyid[joint]), joint))
-    if len(wheels) != 2 or len(t) < 2:
-        return
-    # Left is the wheel further along the chassis' +y (REP-103: y left).
-    wheels.sort(key=lambda bj: -float(model.body_pos[bj[0], 1]))
     dt = np.diff(t)
     for side, (body, joint) in enumerate(wheels):
         w = wheel_speeds[:, side]
