@@ -246,6 +246,10 @@ def test_bad_constructor_arguments_name_the_argument():
         make(task="circle")
     with pytest.raises(ConfigError, match="action_dt"):
         make(action_dt=0.03)
+    with pytest.raises(ConfigError, match="reward_weights"):
+        make(reward_weights={"effort": 0.1})
+    with pytest.raises(ConfigError, match="render_width"):
+        make(render_width="wide")
 
 
 def test_render_returns_an_rgb_frame():

@@ -15,6 +15,7 @@ from wheelchair_sim.envs.options import (
     SIM_OPTION_KEYS,
     SimOptions,
     check_pair,
+    check_pixels,
     check_point,
     check_positive,
     resolve,
@@ -58,8 +59,8 @@ class WheelchairNavEnv(gym.Env):
     motors' no-load speed).
 
     ## Observation Space
-    `Box(-B, B, (10,), float32)`: the odometry estimate and the goal in the odometry frame
-    (`odom`, fixed at the start pose; x forward, y left, REP-103/105).
+    `Box(low, high, (10,), float32)` with the bounds below: the odometry estimate and the goal
+    in the odometry frame (`odom`, fixed at the start pose; x forward, y left, REP-103/105).
 
     | Num | Observation                                         | Min  | Max | Unit   |
     |-----|-----------------------------------------------------|------|-----|--------|
@@ -105,7 +106,9 @@ class WheelchairNavEnv(gym.Env):
     ### Termination
     The odometry estimate comes within `goal_radius_m` of the last waypoint (the chair
     believes it has arrived; `info["is_success"]` says whether the true pose is within
-    `goal_radius_m` too), or the chair tips over (chassis more than 30 degrees from upright).
+    `goal_radius_m` too), or the chair tips over (chassis more than 30 degrees from the
+    vertical; a slope's angle counts, so on a 0.35 rad (20 degree) slope leaning back onto the
+    anti-tippers, about 10 degrees, counts as tipping). `info["tipped"]` says which.
 
     ### Truncation
     Simulated time reaches `time_limit_s` (30 s for `"goal"`, 90 s for `"square"`).
@@ -187,6 +190,10 @@ class WheelchairNavEnv(gym.Env):
         self._periods = round(periods)
         self.dt = self._periods * self._control_dt
         self._max_steps = math.ceil(self.time_limit_s / self.dt - 1e-9)
+        if reward_weights is not None and not isinstance(reward_weights, RewardWeights):
+            raise ConfigError(
+                f"reward_weights must be a RewardWeights or None, got {reward_weights!r}"
+            )
         self.weights = reward_weights or RewardWeights()
         self._sim_defaults = {
             "variant": variant,
@@ -196,7 +203,10 @@ class WheelchairNavEnv(gym.Env):
             "odometry_profile": odometry_profile,
         }
         self._defaults = resolve(self._sim_defaults, {})
-        self._render_size = (int(render_width), int(render_height))
+        self._render_size = (
+            check_pixels("render_width", render_width),
+            check_pixels("render_height", render_height),
+        )
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.dt}
 
         reach = max(self._goal_distance[1], self._square_side * math.sqrt(2.0))
@@ -322,7 +332,7 @@ class WheelchairNavEnv(gym.Env):
     def _prepare_twin(self, sim: SimOptions, encoder_seed: int) -> None:
         """Reuse the twin unless the chair or encoders change; ``reset`` reseeds the encoders.
 
-        Building a twin compiles the MuJoCo model (about 80 ms); a reset costs 2 ms.
+        Building a twin compiles the MuJoCo model (about 30 ms); a reset costs about 1 ms.
         """
         same = (
             self._sim is not None

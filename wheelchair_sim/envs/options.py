@@ -163,3 +163,10 @@ def check_positive(name: str, value: Any) -> float:
     if not math.isfinite(value) or value <= 0:
         raise ConfigError(f"{name} must be positive and finite, got {value!r}")
     return float(value)
+
+
+def check_pixels(name: str, value: Any) -> int:
+    """A frame size: a whole number of pixels from 1 to 8192, or a ConfigError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or not 0 < value <= 8192:
+        raise ConfigError(f"{name} must be a whole number of pixels in [1, 8192], got {value!r}")
+    return int(value)
