@@ -1,9 +1,10 @@
 """``python -m odometry.bench``: streaming vs. batch estimator speed on a synthetic stream.
 
 Prints, per profile, the streaming estimator's samples per second (one ``update`` call per
-sample, the stream built beforehand), the batch estimator's samples per second (best of a few
-runs) and their ratio, all measured in the same run. Never asserts; the targets are 200,000
-samples/s streaming (1,000x a fast serial stream) and 10 million samples/s batch.
+sample, the stream built beforehand), the batch estimator's samples per second (fastest of
+``--repeats`` runs, and the first run alone) and their ratio, all measured in the same run.
+Never asserts; the targets are 200,000 samples/s streaming (1,000x a fast serial stream) and
+10 million samples/s batch.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from odometry.batch import estimate_batch
+from odometry.errors import ConfigError
 from odometry.estimator import OdometryEstimator
 from odometry.profile import Profile, load_profile
 from odometry.samples import EncoderSample
@@ -34,13 +36,16 @@ def _time_streaming(samples: list[EncoderSample], profile: Profile) -> tuple[flo
     return time.perf_counter() - start, est.stats.updates
 
 
-def _time_batch(arrays: tuple[np.ndarray, ...], profile: Profile, repeats: int) -> float:
-    best = math.inf
+def _time_batch(
+    arrays: tuple[np.ndarray, ...], profile: Profile, repeats: int
+) -> tuple[float, float]:
+    """Seconds of the first and of the fastest of ``repeats`` batch runs [s]."""
+    times = []
     for _ in range(repeats):
         start = time.perf_counter()
         estimate_batch(*arrays, profile)
-        best = min(best, time.perf_counter() - start)
-    return best
+        times.append(time.perf_counter() - start)
+    return times[0], min(times)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -53,16 +58,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=["paper", "default"],
         help="profiles to run (names or TOML paths); 'default' also runs at every sample",
     )
-    parser.add_argument("--repeats", type=int, default=3, help="batch runs, best one kept")
+    parser.add_argument("--repeats", type=int, default=5, help="batch runs, the fastest kept")
+
+
+def _check(args: argparse.Namespace) -> None:
+    """Reject options that would divide by zero or time nothing, naming the option."""
+    if args.samples < 2:
+        raise ConfigError(f"--samples must be at least 2, got {args.samples}")
+    if not (math.isfinite(args.rate) and args.rate > 0):
+        raise ConfigError(f"--rate must be a positive number of Hz, got {args.rate:g}")
+    if args.repeats < 1:
+        raise ConfigError(f"--repeats must be at least 1, got {args.repeats}")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the benchmark and print one line per profile."""
+    """Run the benchmark and print one line per profile.
+
+    Args:
+        args: Parsed options (see :func:`add_arguments`).
+
+    Returns:
+        0 (the figures are printed, never judged).
+
+    Raises:
+        ConfigError: A bad option or profile.
+    """
+    _check(args)
+    profiles = [(name, load_profile(name)) for name in args.profiles]
     arrays = sweeping_stream(args.samples, args.rate)
     samples = samples_from_arrays(*arrays)
     runs: list[tuple[str, Profile]] = []
-    for name in args.profiles:
-        profile = load_profile(name)
+    for name, profile in profiles:
         runs.append((name, profile))
         if name == "default":
             every = dataclasses.replace(profile, update=UpdateInterval(0.0))
@@ -72,13 +98,18 @@ def run(args: argparse.Namespace) -> int:
         f"odometry benchmark: {n:,} samples at {args.rate:g} Hz ({n / args.rate:,.0f} s of driving)"
     )
     print(
-        f"{'profile':<24}{'updates':>10}{'streaming/s':>16}{'batch/s':>16}{'batch/streaming':>17}"
+        f"{'profile':<24}{'updates':>10}{'streaming/s':>14}{'batch/s':>14}"
+        f"{'batch 1st run/s':>17}{'batch/streaming':>17}"
     )
     for label, profile in runs:
         stream_s, updates = _time_streaming(samples, profile)
-        batch_s = _time_batch(arrays, profile, args.repeats)
+        first_s, batch_s = _time_batch(arrays, profile, args.repeats)
         s_rate, b_rate = n / stream_s, n / batch_s
-        print(f"{label:<24}{updates:>10,}{s_rate:>16,.0f}{b_rate:>16,.0f}{b_rate / s_rate:>16.1f}x")
+        print(
+            f"{label:<24}{updates:>10,}{s_rate:>14,.0f}{b_rate:>14,.0f}{n / first_s:>17,.0f}"
+            f"{b_rate / s_rate:>16.1f}x"
+        )
+    print(f"batch/s is the fastest of {args.repeats} runs; the first run also pays page faults.")
     return 0
 
 
@@ -86,7 +117,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m odometry.bench``."""
     parser = argparse.ArgumentParser(prog="python -m odometry.bench", description=__doc__)
     add_arguments(parser)
-    return run(parser.parse_args(argv))
+    try:
+        return run(parser.parse_args(argv))
+    except ConfigError as exc:
+        print(f"python -m odometry.bench: error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":
