@@ -58,6 +58,8 @@ def test_run_writes_tum_files_and_a_png(tmp_path, capsys):
     assert code == 0
     # The report: the corner table and the end-point error.
     assert "Corners" in out and "end-point error" in out
+    # A shortened path is not the paper's square: no comparison with Table III's numbers.
+    assert "paper (Table III)" not in out and "paper's odometry" not in out
     truth = read_tum(tmp_path / "truth-trial000.tum")
     estimate = read_tum(tmp_path / "estimate-trial000.tum")
     doc = json.loads((tmp_path / "metrics.json").read_text())
@@ -143,3 +145,55 @@ def test_stand_run_is_strict_json(tmp_path, capsys):
     assert doc["trials"][0]["drift_percent"] is None
     assert doc["tables"]["rpm"]["rows"][0][0] == 33.0
     json.loads((tmp_path / "metrics.json").read_text(), parse_constant=_reject)
+
+
+@pytest.mark.parametrize("kind", ["file", "missing-parent"])
+def test_an_unusable_out_folder_fails_before_the_run_in_one_line(tmp_path, capsys, kind):
+    blocker = tmp_path / "taken"
+    blocker.write_text("not a folder")
+    out = blocker if kind == "file" else blocker / "sub"
+    assert main(["run", "square-6x6", "--no-recording", "--out", str(out), *SHORT]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and "--out" in lines[0] and str(out) in lines[0]
+    assert captured.out == ""
+
+
+def test_a_failing_plot_keeps_metrics_and_the_printed_results(tmp_path, capsys, monkeypatch):
+    from wheelchair_sim import outputs
+
+    def broken(path, result):
+        raise RuntimeError("no fonts")
+
+    monkeypatch.setattr(outputs, "write_path_png", broken)
+    code = main(["run", "square-6x6", "--json", "--no-recording", "--out", str(tmp_path), *SHORT])
+    captured = capsys.readouterr()
+    assert code == 1
+    doc = json.loads(captured.out)
+    assert doc["trials"][0]["corners"]
+    assert (tmp_path / "metrics.json").is_file() and (tmp_path / "truth-trial000.tum").is_file()
+    assert not (tmp_path / "path.png").exists()
+    assert (
+        captured.err.strip()
+        .splitlines()[-1]
+        .endswith("path.png not written: RuntimeError: no fonts")
+    )
+
+
+def test_a_trial_cut_by_the_time_limit_is_flagged(tmp_path, capsys):
+    # 6 s: the chair leaves after a 0.5-1.5 s start delay and cannot cover 2 m and stop.
+    args = ["run", "square-6x6", "--no-recording", "--out", str(tmp_path), *SHORT]
+    assert main([*args, "--set", "max_duration_s=6"]) == 0
+    assert "reached the time limit (max_duration_s = 6 s)" in capsys.readouterr().out
+    doc = json.loads((tmp_path / "metrics.json").read_text())
+    assert doc["trials"][0]["completed"] is False
+    assert main([*args]) == 0
+    assert "time limit" not in capsys.readouterr().out
+    assert json.loads((tmp_path / "metrics.json").read_text())["trials"][0]["completed"] is True
+
+
+def test_calibrate_refuses_a_folder_or_a_name_without_toml_before_running(tmp_path, capsys):
+    for out in (tmp_path, tmp_path / "paper"):
+        assert main(["calibrate", "--out", str(out)]) == 2
+        lines = capsys.readouterr().err.strip().splitlines()
+        assert len(lines) == 1 and "--out" in lines[0]
