@@ -5,18 +5,23 @@ File layout: the magic line ``WCRAWLOG1``, one JSON line of metadata, then recor
 as read from the port), OPEN (the port was (re)opened; payload is the port name) and CLOSE (the
 port was lost or closed; payload is the reason). ``host_time`` is the host's monotonic clock.
 
-The writer flushes and fsyncs at least every ``flush_interval`` seconds of the caller's clock,
-so a crash or power cut loses at most that much. The reader stops cleanly at a truncated last
-record. A file without the magic line is read as a bare byte dump (``cat /dev/ttyUSB0 > f``).
+The writer hands every record to the operating system in one write as it comes, so a crash of
+the process (even ``kill -9``) loses nothing already written, and fsyncs at least every
+``flush_interval`` seconds, so a power cut loses at most that much. After a failed write (disk
+full, the drive unplugged) it stops writing: the file then holds every record before the
+failure, the last one perhaps cut short. The reader stops cleanly at a truncated last record. A
+file without the magic line is read as a bare byte dump (``cat /dev/ttyUSB0 > f``).
 """
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
 import os
 import struct
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import NamedTuple
 
@@ -46,47 +51,103 @@ class Record(NamedTuple):
 
 
 class RawLogWriter:
-    """Append-only raw log, flushed to disk at least every ``flush_interval`` [s].
+    """Append-only raw log: each record reaches the OS at once, the disk within ``flush_interval``.
 
     Args:
         path: File to create (parent folders are made); an existing file is overwritten.
         meta: JSON-serialisable metadata for the header (port, baud rate, profile...).
-        flush_interval: Longest time [s] a written record may sit in a buffer.
+        flush_interval: Longest time [s] a written record may wait for an fsync.
+        clock: Monotonic clock [s] that times the flush interval.
+
+    Raises:
+        OSError: The file cannot be created or its header cannot be written.
     """
 
-    def __init__(self, path: str | Path, meta: dict | None = None, flush_interval: float = 1.0):
+    def __init__(
+        self,
+        path: str | Path,
+        meta: dict | None = None,
+        flush_interval: float = 1.0,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         self.path = Path(path)
+        #: The first write or sync error; once set, nothing more is written.
+        self.error: OSError | None = None
+        #: Bytes handed to the OS so far, header included.
+        self.bytes_written = 0
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._f = open(self.path, "wb")  # noqa: SIM115 - closed by close()
-        header = {"created_unix_s": time.time(), **(meta or {})}
-        self._f.write(MAGIC + json.dumps(header).encode() + b"\n")
+        # Unbuffered: a record lives in no process buffer that a crash could take with it.
+        self._f = open(self.path, "wb", buffering=0)  # noqa: SIM115 - closed by close()
         self._flush_interval = flush_interval
-        self._last_flush = time.monotonic()
-        self.flush()
+        self._clock = clock
+        self._last_flush = clock()
+        header = {"created_unix_s": time.time(), **(meta or {})}
+        try:
+            self._write_all(MAGIC + json.dumps(header).encode() + b"\n")
+            self.flush()
+        except OSError:
+            self._f.close()
+            raise
+
+    @property
+    def closed(self) -> bool:
+        """True once closed, or stopped by a write error."""
+        return self._f.closed
+
+    def _write_all(self, data: bytes) -> None:
+        view = memoryview(data)
+        while view:
+            n = self._f.write(view)
+            self.bytes_written += n
+            view = view[n:]
+
+    def _fail(self, exc: OSError) -> None:
+        # Writing on after a short write would misalign every later record: stop here, so the
+        # file stays a valid log of everything before the failure.
+        self.error = exc
+        self._f.close()
 
     def write(self, kind: int, data: bytes, host_time: float) -> None:
-        """Append one record, flushing if the last flush is ``flush_interval`` old."""
-        self._f.write(_REC.pack(kind, host_time, len(data)))
-        self._f.write(data)
+        """Append one record (ignored once closed or failed).
+
+        Raises:
+            OSError: The write failed (disk full, drive gone); the writer is closed by it.
+        """
+        if self._f.closed:
+            return
+        try:
+            self._write_all(_REC.pack(kind, host_time, len(data)) + data)
+        except OSError as exc:
+            self._fail(exc)
+            raise
         self.maybe_flush()
 
     def maybe_flush(self) -> None:
-        """Flush if the last flush is older than ``flush_interval`` (call it when idle too)."""
-        if time.monotonic() - self._last_flush >= self._flush_interval:
+        """Sync if the last sync is older than ``flush_interval`` (call it when idle too)."""
+        if self._clock() - self._last_flush >= self._flush_interval:
             self.flush()
 
     def flush(self) -> None:
-        """Push everything written so far to the disk."""
+        """Push everything written so far to the disk (fsync).
+
+        Raises:
+            OSError: The sync failed; the writer is closed by it.
+        """
         if self._f.closed:
             return
-        self._f.flush()
-        os.fsync(self._f.fileno())
-        self._last_flush = time.monotonic()
+        try:
+            os.fsync(self._f.fileno())
+        except OSError as exc:
+            if exc.errno not in (errno.EINVAL, errno.ENOTSUP):  # a pipe or device: no sync
+                self._fail(exc)
+                raise
+        self._last_flush = self._clock()
 
     def close(self) -> None:
-        """Flush and close; safe to call twice."""
-        if not self._f.closed:
+        """Sync and close; safe to call twice, never raises (a sync error lands in ``error``)."""
+        with contextlib.suppress(OSError):  # flush() keeps it in self.error
             self.flush()
+        if not self._f.closed:
             self._f.close()
 
     def __enter__(self) -> RawLogWriter:

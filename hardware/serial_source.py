@@ -39,7 +39,8 @@ class SerialSource:
     Args:
         port: Device path (``/dev/ttyUSB0``, the udev link ``/dev/wheelchair-esp32``, a pty).
         baudrate: UART speed [bit/s]; a pseudo-terminal ignores it.
-        rawlog: Writer that receives every byte read and every open/close, or None.
+        rawlog: Writer that receives every byte read and every open/close, or None. If
+            writing it fails, ``on_event`` says so once and reading goes on without it.
         reconnect: Reopen the port after it is lost; if False, the source stops instead.
         backoff_s: First and longest wait [s] between attempts to reopen.
         max_gap_s: Longest gap [s] across which an epoch continues.
@@ -99,8 +100,7 @@ class SerialSource:
         ser.open()
         self._ser = ser
         self._opens += 1
-        if self.rawlog is not None:
-            self.rawlog.write(_rl.OPEN, self.port.encode(), time.monotonic())
+        self._log(_rl.OPEN, self.port.encode())
         self.link.reconnected()
         self.on_event(f"connected to {self.port}")
 
@@ -111,9 +111,33 @@ class SerialSource:
         # A vanished device may fail to close; it is gone either way.
         with contextlib.suppress(Exception):
             ser.close()
-        if self.rawlog is not None:
-            self.rawlog.write(_rl.CLOSE, reason.encode(), time.monotonic())
-            self.rawlog.flush()
+        self._log(_rl.CLOSE, reason.encode(), flush=True)
+
+    def _log(
+        self, kind: int | None, data: bytes = b"", now: float | None = None, *, flush: bool = False
+    ) -> None:
+        """Record to the raw log (None: only sync when due); a write error is reported once."""
+        log = self.rawlog
+        if log is None or log.closed:
+            return
+        try:
+            if kind is not None:  # write() syncs when one is due
+                log.write(kind, data, time.monotonic() if now is None else now)
+            if flush:
+                log.flush()
+            elif kind is None:
+                log.maybe_flush()
+        except OSError as exc:
+            # The file holds everything before the failure; the pose matters more than the log.
+            self.on_event(
+                f"raw log {log.path}: write failed ({exc.strerror or exc}); it keeps what was "
+                "recorded before, nothing more is logged"
+            )
+
+    @property
+    def rawlog_error(self) -> OSError | None:
+        """The raw log's write error, if writing it failed."""
+        return None if self.rawlog is None else self.rawlog.error
 
     def open(self) -> None:
         """Open the port now, in the caller's thread.
@@ -145,7 +169,10 @@ class SerialSource:
                         backoff = min(backoff * 2, self.backoff_s[1])
                     continue
                 try:
-                    data = self._ser.read(self._ser.in_waiting or 1)
+                    ser = self._ser
+                    data = ser.read(ser.in_waiting or 1)
+                    if len(data) == 1:  # woke on the first byte of a burst: take all of it
+                        data += ser.read(ser.in_waiting)
                 except (serial.SerialException, OSError, TypeError) as exc:
                     # TypeError: pyserial 3.5 can trip over a port closed mid-read.
                     self._disconnects += 1
@@ -156,8 +183,8 @@ class SerialSource:
                     continue
                 if data:
                     self._ingest(data)
-                elif self.rawlog is not None:
-                    self.rawlog.maybe_flush()
+                else:
+                    self._log(None)  # idle: only the periodic sync
         except BaseException as exc:  # a bug: keep what was recorded, report it to the consumer
             self.error = exc
         finally:
@@ -168,8 +195,7 @@ class SerialSource:
 
     def _ingest(self, data: bytes) -> None:
         now = time.monotonic()
-        if self.rawlog is not None:
-            self.rawlog.write(_rl.DATA, data, now)
+        self._log(_rl.DATA, data, now)  # first: what is logged is what was decoded
         samples = self.link.feed(data, now)
         if samples:
             with self._cond:

@@ -7,6 +7,7 @@ the same estimator on the same samples and writes the same rows. Rows go to a CS
 
 from __future__ import annotations
 
+import contextlib
 import csv
 from pathlib import Path
 from typing import NamedTuple
@@ -66,6 +67,8 @@ class OdometrySession:
         self.updates = 0
         self.last_epoch = 0
         self._keep = keep_rows
+        #: The first error writing the pose file; the estimator runs on without the file.
+        self.write_error: OSError | None = None
         self._file = None
         self._writer = None
         if poses_path is not None:
@@ -88,18 +91,33 @@ class OdometrySession:
         if self._keep:
             self.rows.append(row)
         if self._writer is not None:
-            self._writer.writerow([repr(v) for v in row])
+            try:
+                self._writer.writerow([repr(v) for v in row])
+            except OSError as exc:
+                self._fail(exc)
         return True
 
+    def _fail(self, exc: OSError) -> None:
+        self.write_error = exc
+        file, self._file, self._writer = self._file, None, None
+        with contextlib.suppress(OSError):
+            file.close()
+
     def flush(self) -> None:
-        """Push written rows to the file."""
+        """Push written rows to the file (a failure lands in ``write_error``)."""
         if self._file is not None:
-            self._file.flush()
+            try:
+                self._file.flush()
+            except OSError as exc:
+                self._fail(exc)
 
     def close(self) -> None:
-        """Close the pose file; safe to call twice."""
+        """Close the pose file; safe to call twice, never raises (see ``write_error``)."""
         if self._file is not None:
-            self._file.close()
+            try:
+                self._file.close()
+            except OSError as exc:
+                self.write_error = exc
             self._file = None
             self._writer = None
 

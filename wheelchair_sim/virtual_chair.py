@@ -16,6 +16,7 @@ import fcntl
 import os
 import random
 import select
+import struct
 import sys
 import termios
 import threading
@@ -32,6 +33,7 @@ from odometry.samples import EncoderSample
 #: Fault kinds: ``garbage`` (arg: byte count), ``drop`` (arg: frame count), ``reboot`` (arg:
 #: seconds the device is down), ``unplug`` (arg: seconds the cable stays out).
 FAULT_KINDS = ("garbage", "drop", "reboot", "unplug")
+_TIOCPKT_FLUSHREAD = 0x01  # <linux/tty.h>: the slave's input queue was flushed
 
 
 @dataclass(frozen=True)
@@ -113,6 +115,9 @@ class VirtualChair:
         # the port open: that is how "as fast as the reader takes them" waits for a reader.
         os.close(slave)
         os.set_blocking(master, False)
+        # Packet mode: the master reads a status byte when the reader flushes its input, which
+        # is how the chair knows a reader's open() has finished (see _await_reader_flush).
+        fcntl.ioctl(master, termios.TIOCPKT, struct.pack("i", 1))
         self._master = master
         self._poll = select.poll()
         self._poll.register(master, select.POLLOUT | select.POLLHUP)
@@ -150,7 +155,7 @@ class VirtualChair:
             os.close(fd)
         return int.from_bytes(buf, sys.byteorder)
 
-    def _drain(self, timeout_s: float = 2.0, quiet_s: float = 0.05) -> None:
+    def _drain(self, timeout_s: float = 5.0, quiet_s: float = 0.1) -> None:
         """Fast mode: let the reader catch up, so an unplug cuts the line, not a backlog.
 
         The count of unread bytes misses bytes the kernel has not yet moved from the pty's
@@ -169,6 +174,26 @@ class VirtualChair:
         """Stop streaming and remove the pty (and the link)."""
         self.stop()
         self._unplug()
+
+    def _await_reader_flush(self, timeout_s: float = 1.0) -> None:
+        """Wait until the reader that just attached has flushed its input queue.
+
+        pyserial's ``open()`` ends by discarding whatever was received, so bytes written before
+        that would be lost at every (re)connect. In packet mode the flush shows on the master
+        as a status byte with ``TIOCPKT_FLUSHREAD``. A reader that never flushes (``cat``)
+        gets the stream after ``timeout_s`` [s].
+        """
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and not self._stop.is_set():
+            try:
+                status = os.read(self._master, 64)
+            except BlockingIOError:
+                status = b""
+            except OSError:
+                return  # the reader left again: the next write finds out
+            if status and status[0] & _TIOCPKT_FLUSHREAD:
+                return
+            self._stop.wait(0.002)
 
     def _wait_writable(self) -> bool:
         """Fast mode: wait for a reader with room in the pty; False if stopped first."""
@@ -190,8 +215,7 @@ class VirtualChair:
                 return True
             if not self._wait_writable():
                 return False
-            # Give the reader's open() time to finish: pyserial flushes its input at the end.
-            self._stop.wait(0.05)
+            self._await_reader_flush()
         view = memoryview(data)
         while view:
             try:
@@ -230,8 +254,10 @@ class VirtualChair:
         pending_flags = 0
         t_first = wall_first = None
         try:
-            if self.wait_for_reader and not self._wait_writable():
-                return
+            if self.wait_for_reader:
+                if not self._wait_writable():
+                    return
+                self._await_reader_flush()
             for sample in self._samples:
                 if self._stop.is_set():
                     break

@@ -120,9 +120,8 @@ def test_garbage_dropped_frames_and_unplug_lose_no_distance(tmp_path):
     assert chair.stats["unplugs"] == 1 and stats["reconnects"] == 1
     assert stats["rejected_cobs"] + stats["rejected_crc"] + stats["rejected_oversize"] >= 1
     # Lost: the 7 dropped, the 100 samples of t in [3.0, 3.5) s and the HELLO due at 3.005 s
-    # sent while unplugged (a loaded machine may race a few more into pyserial's input flush
-    # at the reopen: allow 0.1 s worth).
-    assert 108 <= stats["lost_frames"] <= 128
+    # sent while unplugged; nothing at the reopen (the chair waits for the reader's flush).
+    assert stats["lost_frames"] == 7 + 100 + 1
     assert {s.epoch for s in received} == {0}
     # The counts are cumulative: the last sample carries all the travel, frames lost or not.
     last = received[-1]
@@ -174,7 +173,9 @@ def test_real_time_without_a_reader_sends_into_the_void():
 def test_real_time_waiting_for_a_reader_starts_the_scenario_when_it_connects(tmp_path):
     # The reader opens the port 0.3 s after the chair starts; 100 samples 10 ms apart at real
     # time would have sent ~30 frames into the void by then. Waiting, the reader must get the
-    # scenario from its very first sample (60 / 68 counts; its time is the device's clock).
+    # scenario from its very first sample, which pyserial's input flush at open() must not eat:
+    # the device counts from its boot, so the first sample carries 0 / 0 counts at the
+    # device's clock of 10 ms (the source time of sample 1), and the HELLO before it arrives too.
     link = tmp_path / "ttyVCHAIR0"
     chair = VirtualChair(arc_samples(100, dt=0.01), realtime=True, link=link, wait_for_reader=True)
     chair.start()
@@ -186,7 +187,8 @@ def test_real_time_waiting_for_a_reader_starts_the_scenario_when_it_connects(tmp
             deadline = time.monotonic() + 10
             while first is None and time.monotonic() < deadline:
                 first = source.get(timeout=0.1)
+            stats = source.stats()
     finally:
         chair.close()
-    assert first is not None
-    assert (first.left_ticks, first.right_ticks) == (60, 68)
+    assert first == EncoderSample(0.01, 0, 0, 0)
+    assert (stats["hellos"], stats["lost_frames"]) == (1, 0)

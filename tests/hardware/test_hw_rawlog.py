@@ -1,6 +1,6 @@
 """Raw logs: what is written is on disk within the flush interval, and reads back exactly."""
 
-import time
+import errno
 
 import pytest
 
@@ -24,20 +24,55 @@ def test_records_round_trip_with_header(tmp_path):
     ]
 
 
-def test_data_reaches_the_disk_within_the_flush_interval(tmp_path):
+def test_records_reach_the_os_at_once_and_the_disk_within_the_flush_interval(tmp_path, monkeypatch):
+    syncs = []
+    real_fsync = rawlog.os.fsync
+    monkeypatch.setattr(rawlog.os, "fsync", lambda fd: (syncs.append(fd), real_fsync(fd)))
+    now = [0.0]  # the writer's clock [s], moved by hand: no sleeping, no timing race
     path = tmp_path / "run.wcraw"
-    w = rawlog.RawLogWriter(path, flush_interval=0.2)
+    w = rawlog.RawLogWriter(path, flush_interval=1.0, clock=lambda: now[0])
     try:
         size0 = path.stat().st_size
-        w.write(rawlog.DATA, b"x" * 100, 0.0)
-        # Buffered for now: the file on disk has not grown (so the next check can fail).
-        assert path.stat().st_size == size0
-        time.sleep(0.25)
-        w.maybe_flush()  # the reader thread calls this on every idle read timeout
-        # Record header (13 bytes) + 100 data bytes are on disk, the writer still open.
+        assert len(syncs) == 1  # the header is synced at creation
+        now[0] = 0.5
+        w.write(rawlog.DATA, b"x" * 100, 0.5)
+        # In the file at once, as any other process sees it (a kill -9 now loses nothing):
+        # the 13-byte record header (u8 + f64 + u32) and the 100 data bytes.
         assert path.stat().st_size == size0 + 13 + 100
+        assert len(syncs) == 1  # not synced yet: 0.5 s since the last sync
+        now[0] = 1.0
+        w.write(rawlog.DATA, b"y", 1.0)
+        assert len(syncs) == 2  # 1.0 s since the last sync: synced with this write
+        now[0] = 1.9
+        w.maybe_flush()
+        assert len(syncs) == 2
+        now[0] = 2.0
+        w.maybe_flush()  # the reader thread calls this on every idle read timeout
+        assert len(syncs) == 3
     finally:
         w.close()
+    assert [r.data for r in rawlog.read_records(path)] == [b"x" * 100, b"y"]
+
+
+def test_a_failed_write_stops_the_log_and_keeps_it_readable(tmp_path, monkeypatch):
+    path = tmp_path / "run.wcraw"
+    w = rawlog.RawLogWriter(path)
+    w.write(rawlog.DATA, b"before", 1.0)
+    real_write = w._f.write
+
+    def disk_full_halfway(data):
+        # The disk fills in the middle of a record: 5 bytes make it to the file, then ENOSPC.
+        if len(data) > 5:
+            return real_write(bytes(data[:5]))
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(w._f, "write", disk_full_halfway)
+    with pytest.raises(OSError, match="No space"):
+        w.write(rawlog.DATA, b"lost to the full disk", 2.0)
+    assert w.closed and w.error.errno == errno.ENOSPC
+    w.write(rawlog.DATA, b"after", 3.0)  # ignored: it would land after a cut-short record
+    w.close()  # never raises
+    assert [r.data for r in rawlog.read_records(path)] == [b"before"]
 
 
 def test_truncated_last_record_keeps_everything_before_it(tmp_path):
