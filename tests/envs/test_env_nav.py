@@ -263,7 +263,8 @@ def test_render_returns_an_rgb_frame():
 
 
 def test_sync_vector_env_runs():
-    envs = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="sync")
+    # As the README writes it, with the module prefix.
+    envs = gym.make_vec(f"wheelchair_sim:{ENV_ID}", num_envs=2, vectorization_mode="sync")
     obs, info = envs.reset(seed=[1, 2])
     assert obs.shape == (2, 10) and obs.dtype == np.float32
     obs, reward, _, _, info = envs.step(np.tile(FULL_AHEAD, (2, 1)))
