@@ -21,9 +21,15 @@ from odometry.kinematics import inverse
 from odometry.samples import EncoderSample
 from wheelchair_sim.encoders import EncoderErrors, SimulatedEncoders
 from wheelchair_sim.model import ChairVariant, build_model
-from wheelchair_sim.twin_state import ChairLimits, TruthState, read_truth, slip_ratios
+from wheelchair_sim.twin_state import (
+    TOP_SPEED_LIMITS,
+    ChairLimits,
+    TruthState,
+    read_truth,
+    slip_ratios,
+)
 
-__all__ = ["ChairLimits", "ChairTwin", "TruthState"]
+__all__ = ["TOP_SPEED_LIMITS", "ChairLimits", "ChairTwin", "TruthState"]
 
 #: Integral gain of the speed loop, applied at the control rate [N m / rad] (README).
 SPEED_INTEGRAL_GAIN = 40.0
@@ -34,12 +40,34 @@ _SETTLE_S = 0.3
 class ChairTwin:
     """The chair in MuJoCo with its controller, brakes and simulated encoders.
 
+    Command with :meth:`command_twist` or :meth:`command_wheels`, advance with :meth:`step`,
+    read the state through the attributes below. Frames: world = ``odom`` (REP-103/105).
+
     Args:
         variant: Chair and floor; ``None`` for the nominal chair on a flat floor.
         encoder_errors: Error sources of the encoders; ``None`` for ideal encoders.
         control_dt: Control period [s]; a whole number of physics steps (0.002 s).
         seed: Seed of the encoders' random error sources.
-        limits: Limits of the chair's controller; ``None`` for :class:`ChairLimits` defaults.
+        limits: Limits of the chair's controller; ``None`` for :class:`ChairLimits` defaults
+            (:data:`TOP_SPEED_LIMITS` for the top speed setting).
+
+    Attributes:
+        variant: The chair and floor simulated (:class:`ChairVariant`).
+        limits: The controller's limits (:class:`ChairLimits`: [m/s], [rad/s], [m/s^2]).
+        model: The compiled MuJoCo model (physics step ``model.opt.timestep``, 0.002 s).
+        data: Its MuJoCo data; ``qpos``/``qvel`` are current after :meth:`step`.
+        control_dt: Control period [s], a whole number of physics steps.
+        geometry: True wheel radii [m] and separation [m] (``odometry.geometry.ChairGeometry``).
+        nominal_geometry: What odometry and the controller assume: nominal radii [m],
+            separation [m], 12,000 counts per wheel turn.
+        time: Simulated time since :meth:`reset` [s] (property).
+        wheel_angles: True wheel angles (left, right) [rad], forward positive (property).
+        wheel_speeds: True wheel speeds (left, right) [rad/s], forward positive (property).
+        motor_torques: Motor torques on the wheels (left, right) [N m] (property).
+        slip_ratios: Longitudinal slip of each drive wheel (left, right) [-] (property).
+        brake_engaged: Whether the parking brakes lock the wheels [bool] (property).
+        tipped: Whether the chassis leans over 30 degrees from the floor normal [bool]
+            (property).
     """
 
     def __init__(

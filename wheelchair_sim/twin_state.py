@@ -9,15 +9,27 @@ import mujoco
 import numpy as np
 
 from odometry.errors import ConfigError
-from odometry.geometry import ChairGeometry
+from odometry.geometry import WHEEL_RADIUS_M, ChairGeometry
 
 #: No-load wheel speed of the hub motors at 24 V [rad/s] (140 rpm, model README).
 NO_LOAD_RAD_S = 140.0 * 2.0 * math.pi / 60.0
+#: Rated wheel speed of the hub motors [rad/s] (paper: 106 rpm at 150 W).
+RATED_RAD_S = 106.0 * 2.0 * math.pi / 60.0
+#: The chair's top speed [m/s]: the rated 106 rpm on the 0.15 m wheel, 1.665 m/s = 6.0 km/h.
+TOP_SPEED_M_S = RATED_RAD_S * WHEEL_RADIUS_M
 
 
 @dataclass(frozen=True, slots=True)
 class ChairLimits:
     """Limits of the chair's controller, like a real chair's joystick module.
+
+    The twist limits apply to ``ChairTwin.command_twist`` (joystick, navigation), the wheel
+    limit to it and to ``ChairTwin.command_wheels``. The defaults are an indoor speed setting
+    (1.2 m/s, an assumption, used by the scenarios and the Gymnasium env);
+    :data:`TOP_SPEED_LIMITS` is the highest setting, the chair's top speed: the motors' rated
+    106 rpm, 1.665 m/s = 6.0 km/h, the fastest they hold up to their rated torque, i.e. up a
+    1:12 ramp (model README, "Top speed"). Direct wheel commands may go up to the no-load
+    speed, as the paper's tachometer sweep did (137 rpm, Table I).
 
     Attributes:
         max_forward_m_s: Highest commanded forward speed [m/s].
@@ -42,6 +54,10 @@ class ChairLimits:
                 raise ConfigError(f"limits.{f.name} must be a number, got {value!r}")
             if not math.isfinite(value) or value <= 0:
                 raise ConfigError(f"limits.{f.name} must be positive and finite, got {value!r}")
+
+
+#: The controller at its highest speed setting: forward up to the top speed, 1.665 m/s.
+TOP_SPEED_LIMITS = ChairLimits(max_forward_m_s=TOP_SPEED_M_S)
 
 
 @dataclass(frozen=True, slots=True)

@@ -9,7 +9,7 @@ from tests.twin.twin_helpers import MOTOR_K, MOTOR_R, run
 from wheelchair_sim.encoders import ENCODER_PRESETS, EncoderErrors
 from wheelchair_sim.model import Bump, ChairVariant, FloorPatch, build_model, build_spec
 from wheelchair_sim.paths import models_dir
-from wheelchair_sim.twin import ChairLimits, ChairTwin
+from wheelchair_sim.twin import TOP_SPEED_LIMITS, ChairLimits, ChairTwin
 
 MODEL_DIR = models_dir() / "wheelchair"
 
@@ -17,6 +17,8 @@ MODEL_DIR = models_dir() / "wheelchair"
 def test_model_folder_has_its_files():
     for name in ("wheelchair.xml", "scene.xml", "README.md", "LICENSE", "CHANGELOG.md"):
         assert (MODEL_DIR / name).is_file(), name
+    # The scene test below is parametrised over scene*.xml: an empty glob would test nothing.
+    assert (MODEL_DIR / "scene.xml") in MODEL_DIR.glob("scene*.xml")
 
 
 def test_empty_chair_weighs_the_papers_62_kg():
@@ -112,11 +114,15 @@ SCENE_VARIANTS = {
 
 @pytest.mark.parametrize("name", sorted(SCENE_VARIANTS))
 def test_every_variant_survives_20_s_of_random_commands(name):
-    twin = ChairTwin(SCENE_VARIANTS[name], encoder_errors=ENCODER_PRESETS["realistic"], seed=3)
+    lim = TOP_SPEED_LIMITS  # the whole envelope of the controller, top speed included
+    twin = ChairTwin(
+        SCENE_VARIANTS[name], encoder_errors=ENCODER_PRESETS["realistic"], seed=3, limits=lim
+    )
     rng = np.random.default_rng(7)
     samples = []
-    for _ in range(40):  # a new command every 0.5 s, 20 s in all
-        twin.command_twist(rng.uniform(-0.6, 1.2), rng.uniform(-1.6, 1.6))
+    for _ in range(40):  # a new command every 0.5 s, 20 s in all, 20% beyond the limits
+        v = rng.uniform(-1.2 * lim.max_reverse_m_s, 1.2 * lim.max_forward_m_s)
+        twin.command_twist(v, 1.2 * lim.max_yaw_rate_rad_s * rng.uniform(-1.0, 1.0))
         samples += run(twin, 0.5)
     assert twin.time == pytest.approx(20.0)
     assert not twin.data.warning.number.any(), twin.data.warning.number

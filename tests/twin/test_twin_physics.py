@@ -5,21 +5,25 @@ import pytest
 
 from odometry.kinematics import forward
 from tests.twin.twin_helpers import (
+    BEARING_NM,
+    CHAIR_AND_OCCUPANT_KG,
+    DAMPING,
     MAX_TORQUE_NM,
     NO_LOAD_RAD_S,
+    RATED_NM,
     RATED_RAD_S,
+    TOP_SPEED_M_S,
     WHEEL_RADIUS_M,
     G,
+    drive_torque_nm,
     motor_speed_at_load,
     run,
 )
 from wheelchair_sim.model import ChairVariant
-from wheelchair_sim.twin import ChairLimits, ChairTwin
+from wheelchair_sim.twin import TOP_SPEED_LIMITS, ChairLimits, ChairTwin
 
-# Drag the README puts on each drive wheel: bearing 0.2 N m plus viscous 0.01 N m s/rad.
-BEARING_NM = 0.2
-DAMPING = 0.01
-CHAIR_AND_OCCUPANT_KG = 62.0 + 80.0
+# Rolling-resistance coefficients bracketing the model's: drive tyres 0.015, casters 0.02.
+CRR_RANGE = (0.015, 0.02)
 
 
 def com_x(twin: ChairTwin) -> float:
@@ -41,19 +45,46 @@ def test_free_wheel_speed_on_the_stand_is_the_motor_law_no_load_speed():
     assert expected * 60 / (2 * math.pi) > 137.0
 
 
-def test_top_speed_on_flat_ground_with_80_kg_is_the_motor_law_at_rolling_load(nominal_twin):
+@pytest.mark.parametrize("slope", [0.0, math.atan(1 / 12)], ids=["flat", "ramp_1_in_12"])
+def test_top_speed_is_the_rated_106_rpm_with_80_kg_on_the_flat_and_up_a_1_in_12_ramp(slope):
+    # The top speed is the controller's limit, the motors' rated 106 rpm: 0.15 m x 11.10 rad/s
+    # = 1.665 m/s = 6.0 km/h. The 24 V motor law passes through the rated point (13.5 N m at
+    # 106 rpm), so the speed loop holds 106 rpm for any load up to 13.5 N m per wheel: on the
+    # flat the load is about 2 N m, up a 1:12 ramp about 11 N m (both computed below).
+    twin = ChairTwin(ChairVariant(slope_rad=slope), limits=TOP_SPEED_LIMITS)
+    twin.command_twist(10.0, 0.0)  # full joystick: clipped to the top speed
+    run(twin, 5.0)
+    low, high = (drive_torque_nm(slope, crr) + DAMPING * RATED_RAD_S for crr in CRR_RANGE)
+    assert high < RATED_NM
+    for speed, torque in zip(twin.wheel_speeds, twin.motor_torques, strict=True):
+        assert speed == pytest.approx(RATED_RAD_S, rel=2e-3)
+        assert low * 0.98 < torque < high * 1.02
+    assert twin.truth().v == pytest.approx(TOP_SPEED_M_S, rel=0.01)
+
+
+def test_beyond_rated_torque_the_top_speed_falls_along_the_motor_law():
+    # Up 7 degrees the load (about 14.8 N m per wheel) exceeds the rated 13.5 N m: the 24 V
+    # clamp binds and the wheels run where (K/R)(24 - K w) meets the load, below 106 rpm.
+    slope = math.radians(7.0)
+    twin = ChairTwin(ChairVariant(slope_rad=slope), limits=TOP_SPEED_LIMITS)
+    twin.command_twist(10.0, 0.0)
+    run(twin, 5.0)
+    slow, fast = (motor_speed_at_load(drive_torque_nm(slope, c), DAMPING) for c in CRR_RANGE[::-1])
+    assert fast < RATED_RAD_S
+    for speed in twin.wheel_speeds:
+        assert slow * 0.995 < speed < fast * 1.005
+
+
+def test_full_voltage_on_flat_ground_runs_near_no_load_above_the_top_speed(nominal_twin):
     twin = nominal_twin
     twin.reset()
+    # A raw wheel command at the no-load speed bypasses the top speed: the 24 V clamp binds.
+    # The load is 1.8 to 2.3 N m per wheel (a seventh of the rated 13.5 N m), so the motors run
+    # at 14.02 to 14.16 rad/s (134 to 135 rpm, 2.1 m/s): a DC motor this lightly loaded runs
+    # near its no-load speed, well above the rated 106 rpm.
     twin.command_wheels(2 * NO_LOAD_RAD_S, 2 * NO_LOAD_RAD_S)
     run(twin, 4.0)
-    # Rolling resistance 0.015 (drive) to 0.02 (caster) of the 142 kg weight plus the bearings
-    # of four wheels, shared by two drive wheels of 0.15 m: 1.8 to 2.3 N m per wheel, so the
-    # motors run at 14.02 to 14.16 rad/s: between the rated 106 rpm (rated torque 13.5 N m is
-    # six times this load) and the 140 rpm no-load speed.
-    weight = CHAIR_AND_OCCUPANT_KG * G
-    bearings = 2 * BEARING_NM / WHEEL_RADIUS_M + 2 * 0.005 / 0.075
-    loads = [(crr * weight + bearings) * WHEEL_RADIUS_M / 2 for crr in (0.015, 0.02)]
-    slow, fast = (motor_speed_at_load(tau, DAMPING) for tau in reversed(loads))
+    slow, fast = (motor_speed_at_load(drive_torque_nm(0.0, c), DAMPING) for c in CRR_RANGE[::-1])
     speed = np.mean(twin.wheel_speeds)
     assert slow * 0.995 < speed < fast * 1.005
     assert RATED_RAD_S < speed < NO_LOAD_RAD_S
