@@ -3,7 +3,12 @@
 One run times, on the same model and the same simulated duration of driving: the full twin
 (controller, brake logic, encoders, chunked physics) with ideal and with realistic encoders, and
 two bare loops of the same physics (``mj_step`` once per control period with ``nstep``, and
-once per physics step). The overhead is the twin's wall time over the bare ``nstep`` loop's.
+once per physics step) replaying the twin's recorded inputs, step for step the same physics.
+The overhead is the twin's wall time over the bare ``nstep`` loop's.
+
+The machine is shared, so every case is timed in one-second chunks of simulated time and each
+chunk keeps its fastest repeat: a burst of load from another process spoils one chunk of one
+repeat, not the whole figure.
 """
 
 from __future__ import annotations
@@ -11,27 +16,32 @@ from __future__ import annotations
 import argparse
 import time
 
+from odometry.errors import ConfigError
+
 NAME = "twin"
 HELP = "Twin throughput (simulated s per wall s) beside a bare mj_step loop, and the overhead."
+
+#: Control periods per timed chunk (1 s of simulated time at 20 ms).
+_CHUNK = 50
+_CYCLE = ((1.0, 0.0), (0.8, 0.5), (0.0, 1.2), (-0.4, 0.0), (0.0, 0.0))
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options: simulated duration and repeats."""
     parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run")
-    parser.add_argument("--repeats", type=int, default=3, help="runs per case; best is kept")
+    parser.add_argument(
+        "--repeats", type=int, default=5, help="runs per case; each 1 s chunk keeps its best"
+    )
 
 
-_CYCLE = ((1.0, 0.0), (0.8, 0.5), (0.0, 1.2), (-0.4, 0.0), (0.0, 0.0))
-
-
-def _drive(twin, seconds: float, record: list | None = None) -> float:
-    """Wall time [s] of the twin driving a fixed command cycle for a duration [s].
+def _drive(twin, steps: int, record: list | None = None) -> list[float]:
+    """Wall time [s] of each chunk of the twin driving a fixed command cycle for ``steps``.
 
     A new twist every 2 s: straight, curve, turn in place, reverse, stop (brakes on). With
     ``record``, the motor inputs and brake states of each period are appended to it.
     """
-    steps = round(seconds / twin.control_dt)
     data = twin.data
+    chunks: list[float] = []
     start = time.perf_counter()
     for i in range(steps):
         if i % 100 == 0:
@@ -39,23 +49,28 @@ def _drive(twin, seconds: float, record: list | None = None) -> float:
         twin.step()
         if record is not None:
             record.append((data.ctrl.copy(), data.eq_active.copy(), twin.model.eq_data.copy()))
-    return time.perf_counter() - start
+        if (i + 1) % _CHUNK == 0 or i + 1 == steps:
+            now = time.perf_counter()
+            chunks.append(now - start)
+            start = now
+    return chunks
 
 
-def _bare(twin, record: list, nstep: int) -> float:
-    """Wall time [s] of mj_step alone replaying the twin's recorded inputs from the same start.
+def _bare(twin, record: list, nstep: int) -> list[float]:
+    """Wall time [s] of each chunk of mj_step alone replaying the twin's recorded inputs.
 
-    The physics is the twin's, step for step; only the controller, brake logic and encoders
-    are missing (the brake switches are applied where the twin applied them, outside the
-    clock, because a bare loop of this chair would need them too).
+    The physics is the twin's, step for step, from the same start; only the controller, brake
+    logic and encoders are missing (the brake switches are applied where the twin applied
+    them, outside the clock, because a bare loop of this chair would need them too).
     """
     import mujoco
 
     twin.reset()
     model, data = twin.model, twin.data
     per_control = round(twin.control_dt / model.opt.timestep)
+    chunks: list[float] = []
     wall = 0.0
-    for ctrl, eq_active, eq_data in record:
+    for i, (ctrl, eq_active, eq_data) in enumerate(record):
         if (eq_active != data.eq_active).any():
             data.eq_active[:] = eq_active
             model.eq_data[:] = eq_data
@@ -64,7 +79,15 @@ def _bare(twin, record: list, nstep: int) -> float:
         for _ in range(per_control // nstep):
             mujoco.mj_step(model, data, nstep=nstep)
         wall += time.perf_counter() - start
-    return wall
+        if (i + 1) % _CHUNK == 0 or i + 1 == len(record):
+            chunks.append(wall)
+            wall = 0.0
+    return chunks
+
+
+def _keep_best(best: dict[str, list[float]], name: str, chunks: list[float]) -> None:
+    old = best.get(name)
+    best[name] = chunks if old is None else [min(a, b) for a, b in zip(old, chunks, strict=True)]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -72,32 +95,42 @@ def run(args: argparse.Namespace) -> int:
     from wheelchair_sim.encoders import ENCODER_PRESETS
     from wheelchair_sim.twin import ChairTwin
 
-    seconds = float(args.seconds)
+    seconds, repeats = float(args.seconds), int(args.repeats)
+    if not 1.0 <= seconds <= 3600.0:
+        raise ConfigError(f"--seconds must be within [1, 3600] simulated seconds, got {seconds:g}")
+    if not 1 <= repeats <= 100:
+        raise ConfigError(f"--repeats must be within [1, 100], got {repeats}")
     twins = {
         "twin, ideal encoders": ChairTwin(),
         "twin, realistic encoders": ChairTwin(encoder_errors=ENCODER_PRESETS["realistic"]),
     }
-    record: list = []
     reference = twins["twin, ideal encoders"]
-    _drive(reference, seconds, record)
-    walls: dict[str, float] = {}
+    steps = round(seconds / reference.control_dt)
+    record: list = []
+    _drive(reference, steps, record)
+    best: dict[str, list[float]] = {}
     bare = {"bare mj_step, nstep per control period": 10, "bare mj_step, nstep=1 loop": 1}
-    for _ in range(max(1, args.repeats)):
+    for _ in range(repeats):
         for name, twin in twins.items():
             twin.reset()
-            walls[name] = min(walls.get(name, float("inf")), _drive(twin, seconds))
+            _keep_best(best, name, _drive(twin, steps))
         for name, nstep in bare.items():
-            walls[name] = min(walls.get(name, float("inf")), _bare(reference, record, nstep))
+            _keep_best(best, name, _bare(reference, record, nstep))
+    walls = {name: sum(chunks) for name, chunks in best.items()}
     base = walls["bare mj_step, nstep per control period"]
+    simulated = steps * reference.control_dt
     print(
-        f"simulated {seconds:g} s per run, best of {args.repeats}; physics step 2 ms, "
-        "control period 20 ms, encoders latch every 10 ms"
+        f"simulated {simulated:g} s per run, {repeats} repeats, fastest of each 1 s chunk kept; "
+        "physics step 2 ms, control period 20 ms, encoders latch every 10 ms"
     )
-    print(f"{'case':42s} {'sim s / wall s':>15s} {'us / physics step':>18s} {'overhead':>9s}")
-    steps = seconds / reference.model.opt.timestep
+    print(
+        f"{'case':42s} {'sim s / wall s':>15s} {'us / physics step':>18s} "
+        f"{'wall / bare':>12s} {'overhead':>9s}"
+    )
+    physics_steps = simulated / reference.model.opt.timestep
     for name, wall in walls.items():
         print(
-            f"{name:42s} {seconds / wall:15.1f} {wall / steps * 1e6:18.2f} "
-            f"{(wall / base - 1) * 100:8.1f}%"
+            f"{name:42s} {simulated / wall:15.1f} {wall / physics_steps * 1e6:18.2f} "
+            f"{wall / base:12.3f} {(wall / base - 1) * 100:8.1f}%"
         )
     return 0
