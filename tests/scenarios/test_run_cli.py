@@ -4,11 +4,13 @@ import importlib.util
 import json
 import math
 
+import numpy as np
 import pytest
 
 from odometry.export import read_tum
 from odometry.profile import load_profile
 from wheelchair_sim.cli import main
+from wheelchair_sim.encoders import ENCODER_PRESETS
 
 SHORT = ["--set", "driver.waypoints=[[2.0, 0.0], [2.0, 1.0]]"]
 
@@ -121,9 +123,17 @@ def test_calibrate_writes_a_profile_that_run_accepts(tmp_path, capsys):
     assert code == 0
     assert "heading gain" in printed and "rpm map" in printed
     profile = load_profile(profile_path)
-    # The realistic encoders read about 2% high above 60 rpm: the fitted slope undoes it.
-    assert profile.rpm_map.left_gain == pytest.approx(1 / 1.02, rel=0.01)
-    assert profile.rpm_map.right_gain == pytest.approx(1 / 1.02, rel=0.01)
+    # The realistic preset reads (1 + e) x the true speed, e rising linearly between two knots
+    # (0 at the first, 2% at the second, 2% above). The least-squares line through Table I's
+    # speeds and those readings (numpy's polyfit, not the code under test) is the rpm map.
+    preset = ENCODER_PRESETS["realistic"]
+    true_rpm = np.array([33.0, 53.0, 72.0, 92.0, 114.0, 137.0])
+    knots_rpm = np.array(preset.speed_error_knots_rad_s) * 60 / (2 * math.pi)
+    for side in ("left", "right"):
+        error = np.interp(true_rpm, knots_rpm, getattr(preset, f"{side}_speed_error"))
+        gain, offset = np.polyfit(true_rpm * (1 + error), true_rpm, 1)
+        assert getattr(profile.rpm_map, f"{side}_gain") == pytest.approx(gain, rel=1e-3)
+        assert getattr(profile.rpm_map, f"{side}_offset_rpm") == pytest.approx(offset, abs=0.1)
     # The estimated turn exceeds the true one by a few percent (scrub, tyre compression),
     # so the gain is a little below 1 -- nothing like the paper's 3.2.
     assert 0.85 < profile.heading_gain.gain < 1.0
