@@ -74,6 +74,39 @@ def test_start_alignment_removes_a_rigid_offset():
     assert (raw.dx, raw.dy) == pytest.approx((-5.0, 15.0))
 
 
+def test_start_alignment_of_a_curve_seen_from_another_start_pose():
+    # Truth: a left arc of radius 2 m from P0 = (2, -1) at heading 0.7 rad, 0.3 rad/s for 10 s.
+    # The estimate is the same motion started from its own pose E0 = (3, 4, -1.0): positions
+    # R(phi) (p - P0) + E0 and headings th + phi, phi = -1.0 - 0.7. Aligning start poses
+    # undoes exactly this rigid motion, so every metric of position and heading is zero.
+    t = np.linspace(0.0, 10.0, 201)
+    th = 0.7 + 0.3 * t
+    px = 2.0 + 2.0 * (np.sin(th) - math.sin(0.7))
+    py = -1.0 - 2.0 * (np.cos(th) - math.cos(0.7))
+    truth = Trajectory(t, px, py, th, heading_unwrapped=th)
+    phi = -1.0 - 0.7
+    c, s = math.cos(phi), math.sin(phi)
+    ex = 3.0 + c * (px - 2.0) - s * (py + 1.0)
+    ey = 4.0 + s * (px - 2.0) + c * (py + 1.0)
+    est = Trajectory(t, ex, ey, th + phi, heading_unwrapped=th + phi)
+    aligned = align_start(est, truth)
+    np.testing.assert_allclose(aligned.x, px, atol=1e-12)
+    np.testing.assert_allclose(aligned.y, py, atol=1e-12)
+    np.testing.assert_allclose(aligned.heading_unwrapped, th, atol=1e-12)
+    assert ate_rmse(est, truth) == pytest.approx(0.0, abs=1e-12)
+    end = end_point_error(est, truth)
+    assert (end.distance, end.heading) == pytest.approx((0.0, 0.0), abs=1e-12)
+    assert relative_error_per_metre(est, truth) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_ate_of_a_scale_error_closed_form():
+    # Estimate 10% long on a straight line: error 0.1 t at t = 0, 0.1, ..., 10 s. The mean of
+    # (0.1 t)^2 is 0.01 * 0.01 * sum(k^2, k = 0..100) / 101 = 1e-4 * 338,350 / 101 = 0.335.
+    truth = straight_truth()
+    est = Trajectory(truth.t, 1.1 * truth.x, np.zeros(101), np.zeros(101))
+    assert ate_rmse(est, truth) == pytest.approx(math.sqrt(0.335), rel=1e-12)
+
+
 def test_truth_is_interpolated_at_estimate_times():
     # Truth at 100 Hz, estimate at 1 Hz at times between the truth's samples: no error.
     truth = straight_truth(n=1001)
@@ -146,6 +179,9 @@ def test_tum_round_trip_and_quaternion(tmp_path):
     fields = [float(v) for v in lines[2].split()]
     assert fields[:4] == [0.5, 1.0, -1.0, 0.0]
     assert fields[4:] == pytest.approx([0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5)])
+    # Yaw 3 rad tells qz from qw: qz = sin(1.5) = 0.9975, qw = cos(1.5) = 0.0707, in that order.
+    fields = [float(v) for v in lines[3].split()]
+    assert fields[4:] == pytest.approx([0.0, 0.0, math.sin(1.5), math.cos(1.5)], abs=1e-15)
     back = read_tum(path)
     np.testing.assert_array_equal(back.t, t)
     np.testing.assert_array_equal(back.x, traj.x)
@@ -160,3 +196,15 @@ def test_tum_read_errors_name_file_and_line(tmp_path):
         read_tum(path)
     with pytest.raises(ConfigError, match="cannot read"):
         read_tum(tmp_path / "missing.tum")
+
+
+def test_tum_keeps_a_heading_beyond_a_turn(tmp_path):
+    # Unwrapped yaw 0, 2, 4, 6, 8 rad: the quaternion of 8 rad is that of 8 - 4 pi (q and -q
+    # are one rotation), and reading back unwraps along the file to 8 rad again.
+    hu = np.array([0.0, 2.0, 4.0, 6.0, 8.0])
+    traj = Trajectory.from_unwrapped(np.arange(5.0), np.zeros(5), np.zeros(5), hu)
+    path = tmp_path / "spin.tum"
+    write_tum(path, traj)
+    back = read_tum(path)
+    np.testing.assert_allclose(back.heading_unwrapped, hu, atol=1e-12)
+    np.testing.assert_allclose(back.heading, traj.heading, atol=1e-12)
