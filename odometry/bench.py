@@ -49,7 +49,11 @@ def _time_batch(
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Options shared by ``python -m odometry.bench`` and ``wheelchair-sim bench odometry``."""
+    """Add the options shared by ``python -m odometry.bench`` and ``wheelchair-sim bench odometry``.
+
+    Args:
+        parser: The parser to add ``--samples``, ``--rate`` [Hz], ``--profiles``, ``--repeats`` to.
+    """
     parser.add_argument("--samples", type=int, default=1_000_000, help="stream length [-]")
     parser.add_argument("--rate", type=float, default=1000.0, help="sample rate [Hz]")
     parser.add_argument(
@@ -114,7 +118,14 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``python -m odometry.bench``."""
+    """Entry point of ``python -m odometry.bench``.
+
+    Args:
+        argv: Command-line arguments; ``sys.argv[1:]`` when None.
+
+    Returns:
+        The exit status: 0, or 2 for a bad option or profile.
+    """
     parser = argparse.ArgumentParser(prog="python -m odometry.bench", description=__doc__)
     add_arguments(parser)
     try:

@@ -95,7 +95,15 @@ def fit_rpm_map(
 
 
 def rpm_map_from_fits(left: RpmFit, right: RpmFit) -> RpmMap:
-    """The rpm-map stage from the two wheels' fits."""
+    """The rpm-map stage from the two wheels' fits.
+
+    Args:
+        left: The left wheel's fit [-, rpm].
+        right: The right wheel's fit [-, rpm].
+
+    Returns:
+        The stage, applying each wheel's gain and offset.
+    """
     return RpmMap(
         left_gain=left.gain,
         left_offset_rpm=left.offset_rpm,

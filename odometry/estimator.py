@@ -124,10 +124,14 @@ class OdometryEstimator:
         self.reset(start or Pose())
 
     def reset(self, pose: Pose | None = None) -> None:
-        """Set the pose (the origin when None); the encoder reference and stats are kept.
+        """Set the pose; the encoder reference and stats are kept.
 
         The next update measures the motion since the last update tick, so setting the pose
         mid-stream loses no counts.
+
+        Args:
+            pose: The new pose [s, m, m, rad]; None puts the chair at the origin with heading 0,
+                keeping the current pose time.
         """
         pose = pose or Pose(t=getattr(self, "_t", 0.0))
         self._t, self._x, self._y = pose.t, pose.x, pose.y

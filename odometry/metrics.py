@@ -66,7 +66,14 @@ def _need_poses(name: str, traj: Trajectory) -> None:
 
 
 def distance_travelled(trajectory: Trajectory) -> float:
-    """Path length: the sum of straight segments between consecutive poses [m]."""
+    """Path length: the sum of straight segments between consecutive poses.
+
+    Args:
+        trajectory: Poses [m].
+
+    Returns:
+        The length [m]; 0 for fewer than two poses.
+    """
     return float(np.sum(np.hypot(np.diff(trajectory.x), np.diff(trajectory.y))))
 
 
@@ -116,7 +123,16 @@ def end_point_error(estimate: Trajectory, truth: Trajectory, align: bool = True)
 
 
 def ate_rmse(estimate: Trajectory, truth: Trajectory, align: bool = True) -> float:
-    """Absolute trajectory error: RMSE of positions at the estimate's times [m]."""
+    """Absolute trajectory error: RMSE of positions at the estimate's times.
+
+    Args:
+        estimate: Estimated trajectory.
+        truth: Ground truth, interpolated at the estimate's times.
+        align: Align start poses first (see :func:`align_start`).
+
+    Returns:
+        The root mean square position error [m].
+    """
     est = align_start(estimate, truth) if align else estimate
     ref = truth.interpolate(est.t)
     return float(np.sqrt(np.mean((est.x - ref.x) ** 2 + (est.y - ref.y) ** 2)))
@@ -162,7 +178,15 @@ def relative_error_per_metre(
 
 
 def drift_percent(estimate: Trajectory, truth: Trajectory) -> float:
-    """End-point distance error as a percentage of the true distance travelled [%]."""
+    """End-point distance error (start-aligned) as a percentage of the true distance travelled.
+
+    Args:
+        estimate: Estimated trajectory.
+        truth: Ground truth.
+
+    Returns:
+        The drift [%]; NaN when the truth did not move.
+    """
     travelled = distance_travelled(truth)
     if travelled == 0.0:
         return math.nan
@@ -170,7 +194,16 @@ def drift_percent(estimate: Trajectory, truth: Trajectory) -> float:
 
 
 def evaluate(estimate: Trajectory, truth: Trajectory, segment_m: float = 1.0) -> Metrics:
-    """All metrics of one run (start-aligned where it matters)."""
+    """All metrics of one run (start-aligned where it matters).
+
+    Args:
+        estimate: Estimated trajectory.
+        truth: Ground truth.
+        segment_m: Segment length of the relative error [m].
+
+    Returns:
+        The metrics [m, rad, m/m, %].
+    """
     return Metrics(
         end_point=end_point_error(estimate, truth),
         ate_rmse_m=ate_rmse(estimate, truth),

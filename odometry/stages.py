@@ -69,11 +69,27 @@ class UpdateInterval:
         return self.interval_s == 0
 
     def tick_index(self, t: float, t0: float) -> int:
-        """Grid index of time ``t`` [s] for an epoch that started at ``t0`` [s] (interval > 0)."""
+        """Grid index of a time (interval > 0).
+
+        Args:
+            t: Sample time [s].
+            t0: Time of the epoch's first sample [s].
+
+        Returns:
+            ``floor((t - t0) / interval_s)``, counting a time a hair below a grid line as on it.
+        """
         return math.floor((t - t0) / self.interval_s + TICK_TOLERANCE)
 
     def tick_indices(self, t: np.ndarray, t0: float) -> np.ndarray:
-        """Array form of :meth:`tick_index` [-]."""
+        """Array form of :meth:`tick_index`.
+
+        Args:
+            t: Sample times [s].
+            t0: Time of the epoch's first sample [s].
+
+        Returns:
+            Grid indices as floats [-].
+        """
         return np.floor((t - t0) / self.interval_s + TICK_TOLERANCE)
 
 
@@ -152,7 +168,15 @@ class RpmMap:
         )
 
     def apply(self, left_rad_s: float, right_rad_s: float) -> tuple[float, float]:
-        """Calibrated ``(left, right)`` wheel speeds [rad/s] from measured ones [rad/s]."""
+        """Calibrate measured wheel speeds.
+
+        Args:
+            left_rad_s: Measured left wheel speed [rad/s].
+            right_rad_s: Measured right wheel speed [rad/s].
+
+        Returns:
+            Calibrated ``(left, right)`` wheel speeds [rad/s].
+        """
         return (
             _map_scalar(left_rad_s, self.left_gain, self.left_offset_rpm * RPM_TO_RAD_S),
             _map_scalar(right_rad_s, self.right_gain, self.right_offset_rpm * RPM_TO_RAD_S),
@@ -161,7 +185,15 @@ class RpmMap:
     def apply_array(
         self, left_rad_s: np.ndarray, right_rad_s: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Array form of :meth:`apply` [rad/s]."""
+        """Array form of :meth:`apply`.
+
+        Args:
+            left_rad_s: Measured left wheel speeds [rad/s].
+            right_rad_s: Measured right wheel speeds [rad/s].
+
+        Returns:
+            Calibrated ``(left, right)`` wheel speeds [rad/s].
+        """
         return (
             _map_array(left_rad_s, self.left_gain, self.left_offset_rpm * RPM_TO_RAD_S),
             _map_array(right_rad_s, self.right_gain, self.right_offset_rpm * RPM_TO_RAD_S),
@@ -187,7 +219,15 @@ class Equaliser:
         _require("equaliser", "threshold_rad_s", self.threshold_rad_s, 0.0, strict=False)
 
     def apply(self, left_rad_s: float, right_rad_s: float) -> tuple[float, float]:
-        """Filtered ``(left, right)`` wheel speeds [rad/s]."""
+        """Equalise near-equal wheel speeds.
+
+        Args:
+            left_rad_s: Left wheel speed [rad/s].
+            right_rad_s: Right wheel speed [rad/s].
+
+        Returns:
+            Filtered ``(left, right)`` wheel speeds [rad/s].
+        """
         if self.enabled and abs(right_rad_s - left_rad_s) < self.threshold_rad_s:
             mean = (left_rad_s + right_rad_s) / 2.0
             return mean, mean
@@ -196,7 +236,15 @@ class Equaliser:
     def apply_array(
         self, left_rad_s: np.ndarray, right_rad_s: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Array form of :meth:`apply` [rad/s]."""
+        """Array form of :meth:`apply`.
+
+        Args:
+            left_rad_s: Left wheel speeds [rad/s].
+            right_rad_s: Right wheel speeds [rad/s].
+
+        Returns:
+            Filtered ``(left, right)`` wheel speeds [rad/s].
+        """
         if not self.enabled:
             return left_rad_s, right_rad_s
         near = np.abs(right_rad_s - left_rad_s) < self.threshold_rad_s
@@ -218,12 +266,26 @@ class HeadingGain:
         _require("heading", "gain", self.gain, 0.0, strict=True)
 
     def apply(self, dtheta_rad: float | np.ndarray) -> float | np.ndarray:
-        """Corrected heading increment [rad] (scalar or array)."""
+        """Scale a heading increment.
+
+        Args:
+            dtheta_rad: Heading increment from the kinematics [rad], scalar or array.
+
+        Returns:
+            The corrected increment [rad].
+        """
         return self.gain * dtheta_rad
 
 
 def wrap_heading(theta_rad: float) -> float:
-    """Heading wrapped to (-pi, pi] [rad]."""
+    """Wrap a heading to (-pi, pi].
+
+    Args:
+        theta_rad: Heading [rad], any value.
+
+    Returns:
+        The same direction in (-pi, pi] [rad].
+    """
     # Subtract the whole turns k = ceil((theta - pi) / 2 pi); rounding can leave the result a
     # hair outside (-pi, pi], which the folds put back.
     wrapped = theta_rad - _TWO_PI * math.ceil((theta_rad - math.pi) / _TWO_PI)
@@ -235,7 +297,14 @@ def wrap_heading(theta_rad: float) -> float:
 
 
 def wrap_heading_array(theta_rad: np.ndarray) -> np.ndarray:
-    """Array form of :func:`wrap_heading` [rad]."""
+    """Array form of :func:`wrap_heading` (the same operations, so the same results).
+
+    Args:
+        theta_rad: Headings [rad], any shape.
+
+    Returns:
+        A new array of headings in (-pi, pi] [rad].
+    """
     theta_rad = np.asarray(theta_rad, dtype=np.float64)
     # The operations of wrap_heading, in one buffer (np.remainder and np.where are several
     # times slower; the batch estimator wraps every pose).

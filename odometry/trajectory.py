@@ -68,7 +68,19 @@ class Trajectory:
         v: np.ndarray | None = None,
         omega: np.ndarray | None = None,
     ) -> Trajectory:
-        """Build from a continuous heading [rad]; the wrapped heading is derived from it."""
+        """Build from a continuous heading; the wrapped heading is derived from it.
+
+        Args:
+            t: Times [s].
+            x: Positions along odom x [m].
+            y: Positions along odom y [m].
+            heading_unwrapped: Continuous yaw [rad].
+            v: Optional forward speed per row [m/s].
+            omega: Optional yaw rate per row [rad/s].
+
+        Returns:
+            The trajectory.
+        """
         hu = np.asarray(heading_unwrapped, dtype=np.float64)
         return cls(t, x, y, wrap_heading_array(hu), hu, v, omega)
 
@@ -81,9 +93,18 @@ class Trajectory:
         return np.column_stack([self.x, self.y])
 
     def interpolate(self, t: np.ndarray) -> Trajectory:
-        """Poses at other times [s], linear in x, y and the unwrapped heading.
+        """Poses at other times, linear in x, y and the unwrapped heading.
 
         Times outside the trajectory are clamped to its first or last pose.
+
+        Args:
+            t: Query times [s].
+
+        Returns:
+            The poses at ``t`` [s, m, rad], without ``v`` and ``omega``.
+
+        Raises:
+            ConfigError: The trajectory is empty or its times go back.
         """
         if len(self) == 0:
             raise ConfigError("cannot interpolate an empty trajectory")
