@@ -1,7 +1,30 @@
 """The encoders' error sources as one validated record, and the named presets.
 
-``paper-chair`` is derived here from the paper's Tables I and II (``odometry.paper_data``), so
-the derivation is code, not a copied number; the model README explains it.
+``ideal`` has every source off. ``realistic`` gives each source a value of the size a chair like
+the paper's shows; the paper measures none of them, so each is an assumption, with its reason:
+
+==========================  =========  ==================================================
+source                      value      where it comes from
+==========================  =========  ==================================================
+``sample_jitter_s``         50 us      latch from a periodic timer task on the ESP32,
+                                       delayed by tens of us by USB and Wi-Fi interrupts
+``clock_drift_ppm``         20 ppm     the ESP32's 40 MHz crystal: +-10 ppm tolerance plus
+                                       temperature and ageing
+``dropped_frame_prob``      1e-3       a frame in a thousand lost to a full USB-serial
+                                       buffer on a busy host
+``missed_count_prob``,      1e-5       electrical noise on unshielded encoder lines that
+``spurious_count_prob``                passes the PCNT glitch filter: a count per 7.9 m
+``backlash_rad``            3.1 mrad   0.1 mm of belt slack at the 100-tooth, 2 mm pitch
+                                       wheel pulley (pitch radius 31.8 mm): 6 counts
+``tyre_stiffness_n_per_m``  2e5 N/m    a solid tyre deflecting 2 mm under 400 N; with 80 kg
+                                       a drive wheel carries 469 N, 2.3 mm, counts +1.6%
+speed error                 0 to 2%    a milder form of Table I's: reads 0% at 40 rpm,
+                                       2% high from 60 rpm (the paper's chair: about 3%)
+==========================  =========  ==================================================
+
+``paper-chair`` is ``realistic`` with the reading errors derived here from the paper's Tables I
+and II (``odometry.paper_data``), so the derivation is code, not a copied number (see
+:func:`_paper_chair`; the model README explains it).
 """
 
 from __future__ import annotations
@@ -33,8 +56,10 @@ class EncoderErrors:
         spurious_count_prob: Probability of a spurious +-1 glitch [-] (per true count).
         backlash_rad: Belt backlash, the dead band between wheel and encoder shaft on
             reversal, in wheel angle [rad].
-        tyre_stiffness_n_per_m: Radial tyre stiffness [N/m]; the loaded radius is
-            r - N / k. 0 means rigid (off).
+        tyre_stiffness_n_per_m: Radial tyre stiffness [N/m]; the tyre rolls on its loaded
+            radius r - N / k (N the wheel's normal load [N]), so counts scale by
+            r / (r - N / k). That is the upper bound: a belted tyre rolls nearer r - N / 3k.
+            0 means rigid (off).
         speed_error_knots_rad_s: Wheel speeds [rad/s] at which the reading errors are given,
             increasing; linear in between, constant beyond the ends. Empty means off.
         left_speed_error: Left relative reading error at each knot [-] (0.03 reads 3% high).

@@ -182,3 +182,26 @@ def test_paper_chair_straight_driving_reproduces_table_2_within_003_rad_s():
         _, left, right = window_speeds(samples, twin.nominal_geometry, 0.2)
         assert abs(twin.truth().omega) < 1e-3  # the chair really drives straight
         assert abs((right - left).mean() - (right_w - left_w)) < 0.03
+
+
+def test_every_error_source_is_off_by_default_and_on_in_the_realistic_preset():
+    sources = (
+        "sample_jitter_s",
+        "clock_drift_ppm",
+        "dropped_frame_prob",
+        "missed_count_prob",
+        "spurious_count_prob",
+        "backlash_rad",
+        "tyre_stiffness_n_per_m",
+        "left_speed_error",
+        "right_speed_error",
+    )
+    off, realistic = EncoderErrors(), ENCODER_PRESETS["realistic"]
+    assert off == ENCODER_PRESETS["ideal"]
+    for name in sources:
+        assert not any(np.atleast_1d(getattr(off, name))), name
+        assert any(np.atleast_1d(getattr(realistic, name))), name
+    # The documented derivation: 0.1 mm of belt slack at the pitch radius of a 100-tooth, 2 mm
+    # pitch pulley (200 mm / 2 pi = 31.8 mm) is 3.14 mrad of wheel angle, 6 counts.
+    assert realistic.backlash_rad == pytest.approx(0.1e-3 / (0.2 / (2 * math.pi)))
+    assert realistic.backlash_rad / RAD_PER_COUNT == pytest.approx(6.0)
