@@ -20,6 +20,14 @@ from odometry.profile import Profile
 from odometry.trajectory import Trajectory
 
 
+def _counts(name: str, values: np.ndarray) -> np.ndarray:
+    """Counts as int64; float input must hold whole numbers (casting would truncate them)."""
+    arr = np.asarray(values)
+    if arr.dtype.kind == "f" and not np.all(np.isfinite(arr) & (np.floor(arr) == arr)):
+        raise ConfigError(f"{name} must hold whole counts, got non-integer values")
+    return arr.astype(np.int64, copy=False)
+
+
 def _epoch_starts(epoch: np.ndarray) -> np.ndarray:
     """Indices where a new epoch segment begins (any change of the epoch value)."""
     changes = np.flatnonzero(epoch[1:] != epoch[:-1]) + 1
@@ -111,11 +119,11 @@ def estimate_batch(
         ``v`` [m/s] and ``omega`` [rad/s] (0 on the start row).
 
     Raises:
-        ConfigError: The arrays are not 1-D of one length.
+        ConfigError: The arrays are not 1-D of one length, or counts are not whole numbers.
     """
     t = np.asarray(t, dtype=np.float64)
-    left = np.asarray(left_ticks, dtype=np.int64)
-    right = np.asarray(right_ticks, dtype=np.int64)
+    left = _counts("left_ticks", left_ticks)
+    right = _counts("right_ticks", right_ticks)
     epoch = np.asarray(epoch)
     if t.ndim != 1 or not (t.shape == left.shape == right.shape == epoch.shape):
         raise ConfigError(

@@ -23,6 +23,9 @@ def write_tum(path: str | Path, trajectory: Trajectory) -> None:
     Args:
         path: Output file; its parent folder must exist.
         trajectory: Poses [s, m, rad]; the unwrapped heading gives the quaternion.
+
+    Raises:
+        OSError: The file cannot be written (the caller words it for the user).
     """
     half = trajectory.heading_unwrapped / 2.0
     rows = np.column_stack(

@@ -137,3 +137,13 @@ def test_an_infinite_time_does_not_hide_the_rest_of_the_epoch():
     stream = assert_agree(arrays, profile)
     np.testing.assert_array_equal(stream.t, [0.0, 0.1, 0.2, 0.3])
     assert stream.x[-1] == pytest.approx(0.1 * math.pi, abs=1e-12)
+
+
+def test_fractional_counts_are_rejected_not_truncated():
+    # Casting 1.5 counts to int64 would silently drop half a count; whole floats are fine.
+    with pytest.raises(ConfigError, match="right_ticks must hold whole counts"):
+        estimate_batch(np.arange(3.0), np.zeros(3), np.array([0.0, 1.5, 3.0]), np.zeros(3), DEFAULT)
+    whole = estimate_batch(
+        np.arange(3.0), np.zeros(3), np.array([0.0, 2.0, 4.0]), np.zeros(3), DEFAULT
+    )
+    assert len(whole) == 3
