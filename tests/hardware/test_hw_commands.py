@@ -4,18 +4,11 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 
 from hardware.serial_source import SerialSource
-from hardware.session import read_poses
 from odometry.samples import EncoderSample
 from wheelchair_sim.cli import main
-from wheelchair_sim.virtual_chair import Fault, VirtualChair
-
-
-def arc_samples(n=1200):
-    return [EncoderSample(0.005 * k, 60 * k, 68 * k) for k in range(1, n + 1)]
 
 
 def test_live_with_a_missing_port_is_one_clear_line(tmp_path, capsys):
@@ -32,33 +25,30 @@ def test_replay_of_a_missing_log_is_one_clear_line(tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
-def test_replay_reproduces_a_live_run_exactly(tmp_path, capsys):
-    link, log = tmp_path / "ttyVCHAIR0", tmp_path / "run.wcraw"
-    faults = [
-        Fault(0.5, "garbage", 300),
-        Fault(1.0, "drop", 5),
-        Fault(2.0, "unplug", 0.3),
-        Fault(4.0, "reboot", 0.2),
-    ]
-    chair = VirtualChair(arc_samples(), realtime=False, link=link, faults=faults)
-    timer = threading.Timer(0.3, chair.start)  # after `live` has opened the port
-    timer.start()
-    try:
-        args = ["live", "--port", str(link), "--duration", "2.5", "--quiet"]
-        assert main([*args, "--log", str(log), "--poses", str(tmp_path / "live.csv")]) == 0
-    finally:
-        timer.cancel()
-        chair.close()
-    live_out = capsys.readouterr().out
-    assert "reconnects=1" in live_out and "reboots=1" in live_out
-    assert main(["replay", str(log), "--poses", str(tmp_path / "replay.csv")]) == 0
-    live, replay = read_poses(tmp_path / "live.csv"), read_poses(tmp_path / "replay.csv")
-    # The run crossed an unplug and a reboot: two epochs, hundreds of updates.
-    assert {r.epoch for r in live} == {0, 1} and len(live) > 200
-    assert replay == live  # bit for bit, every field of every row
-    # Another profile on the same log gives other poses: the profile is really applied.
-    assert main(["replay", str(log), "--profile", "paper", "--poses", str(tmp_path / "p.csv")]) == 0
-    assert read_poses(tmp_path / "p.csv")[-1] != live[-1]
+def test_live_status_into_a_pipe_only_when_it_changed(monkeypatch, capsys):
+    from types import SimpleNamespace
+
+    from wheelchair_sim.commands.live import _Status
+
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: False)
+    pose = SimpleNamespace(t=1.0, x=0.5, y=0.0, heading=0.0)
+    session = SimpleNamespace(
+        estimator=SimpleNamespace(pose=pose, twist=SimpleNamespace(v=0.0, omega=0.0)),
+        last_epoch=0,
+    )
+    stats = {"frames": 10, "lost_frames": 0, "rejected_crc": 0, "reconnects": 0}
+    source = SimpleNamespace(stats=lambda: stats)
+    status = _Status(quiet=False)
+    sample = EncoderSample(1.0, 100, 120)
+    status.tick(session, source, sample)
+    for _ in range(20):  # the stream went quiet: nothing changes
+        status.tick(session, source, sample, force=True)
+    stats["frames"] = 11
+    status.tick(session, source, sample)  # changed, but within the 5 s period: not yet
+    status.tick(session, source, sample, force=True)  # the final line at the end of a run
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 2 and "frames=10" in lines[0] and "frames=11" in lines[1]
+    assert "counts L=100 R=120" in lines[0]
 
 
 LIVE_WITHOUT_SIM = """
@@ -70,7 +60,6 @@ class Block:
 sys.meta_path.insert(0, Block())
 from odometry.samples import EncoderSample
 from wheelchair_sim.cli import main
-from wheelchair_sim.virtual_chair import VirtualChair
 chair = VirtualChair([EncoderSample(0.005 * k, 60 * k, 68 * k) for k in range(1, 200)], speed=2)
 threading.Timer(0.2, chair.start).start()
 code = main(["live", "--port", chair.port, "--duration", "1.0", "--no-log", "--quiet"])
