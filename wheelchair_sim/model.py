@@ -9,6 +9,7 @@ obstacles, a stand) and :func:`build_spec` applies it. Floor features are built 
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field, fields
 
 import mujoco
@@ -91,9 +92,11 @@ class ChairVariant:
         object.__setattr__(self, "patches", _records("patches", self.patches, FloorPatch))
         object.__setattr__(self, "bumps", _records("bumps", self.bumps, Bump))
         for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, float | int) and not isinstance(value, bool):
-                _finite(f.name, value)
+            if f.type == "float":
+                _finite(f.name, getattr(self, f.name))
+        seed = self.roughness_seed
+        if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+            raise ConfigError(f"variant.roughness_seed must be a whole number >= 0, got {seed!r}")
         _at_least("occupant_mass_kg", self.occupant_mass_kg, 0.0)
         if self.occupant_mass_kg > 250.0:
             raise ConfigError(
@@ -149,9 +152,9 @@ def _records(name: str, value: object, kind: type) -> tuple:
     return tuple(out)
 
 
-def _finite(name: str, value: float) -> None:
-    if not math.isfinite(value):
-        raise ConfigError(f"variant.{name} must be finite, got {value!r}")
+def _finite(name: str, value: object) -> None:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise ConfigError(f"variant.{name} must be a finite number, got {value!r}")
 
 
 def _at_least(name: str, value: float, low: float) -> None:

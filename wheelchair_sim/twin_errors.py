@@ -80,8 +80,11 @@ class EncoderErrors:
 
     def __post_init__(self) -> None:
         for name in ("speed_error_knots_rad_s", "left_speed_error", "right_speed_error"):
-            if isinstance(getattr(self, name), list):  # scenario files give lists
-                object.__setattr__(self, name, tuple(getattr(self, name)))
+            value = getattr(self, name)
+            if isinstance(value, list):  # scenario files give lists
+                object.__setattr__(self, name, tuple(value))
+            elif not isinstance(value, tuple):
+                raise ConfigError(f"encoder_errors.{name} must be a list of numbers, got {value!r}")
         for f in fields(self):
             value = getattr(self, f.name)
             values = value if isinstance(value, tuple) else (value,)
