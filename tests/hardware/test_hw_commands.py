@@ -60,6 +60,7 @@ class Block:
 sys.meta_path.insert(0, Block())
 from odometry.samples import EncoderSample
 from wheelchair_sim.cli import main
+from wheelchair_sim.virtual_chair import VirtualChair
 chair = VirtualChair([EncoderSample(0.005 * k, 60 * k, 68 * k) for k in range(1, 200)], speed=2)
 threading.Timer(0.2, chair.start).start()
 code = main(["live", "--port", chair.port, "--duration", "1.0", "--no-log", "--quiet"])
