@@ -46,7 +46,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: Arguments without the program name; ``sys.argv[1:]`` when None.
 
     Returns:
-        The exit code: 0 on success, 2 for bad input (one line on stderr), 130 on Ctrl-C.
+        The exit code: 0 on success, 1 when a run finished but an output could not be
+        written (each failure one line on stderr; what was written stays), 2 for bad input
+        (one line on stderr), 130 on Ctrl-C.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
