@@ -11,6 +11,7 @@ physics step.
 from __future__ import annotations
 
 import math
+import numbers
 
 import mujoco
 import numpy as np
@@ -35,6 +36,14 @@ __all__ = ["TOP_SPEED_LIMITS", "ChairLimits", "ChairTwin", "TruthState"]
 SPEED_INTEGRAL_GAIN = 40.0
 #: Brakes are engaged only after this long with a zero command and a stopped chair [s].
 _SETTLE_S = 0.3
+
+
+def _check_finite(what: str, *values: float) -> None:
+    """Raise ConfigError unless every value is a finite real number."""
+    for value in values:
+        real = isinstance(value, numbers.Real) and not isinstance(value, bool)
+        if not real or not math.isfinite(value):
+            raise ConfigError(f"{what} must be finite numbers, got {values!r}")
 
 
 class ChairTwin:
@@ -132,7 +141,10 @@ class ChairTwin:
             heading: Start heading, counter-clockwise from x [rad].
             seed: New seed of the encoders' random error sources; ``None`` keeps the current
                 one, so a reset replays the same encoder errors.
+
+        On the stand the chassis is fixed and the pose is ignored.
         """
+        _check_finite("reset pose", x, y, heading)
         m, d = self.model, self.data
         mujoco.mj_resetDataKeyframe(m, d, m.key("home").id)
         if self._free >= 0:
@@ -204,6 +216,7 @@ class ChairTwin:
 
         The controller converts them with the nominal geometry, as a real chair's does.
         """
+        _check_finite("twist command", v, omega)
         lim = self.limits
         v = min(max(float(v), -lim.max_reverse_m_s), lim.max_forward_m_s)
         omega = min(max(float(omega), -lim.max_yaw_rate_rad_s), lim.max_yaw_rate_rad_s)
@@ -213,9 +226,8 @@ class ChairTwin:
 
     def command_wheels(self, left_rad_s: float, right_rad_s: float) -> None:
         """Command wheel speeds [rad/s]; both scale down together beyond the motors' limit."""
+        _check_finite("wheel speed command", left_rad_s, right_rad_s)
         left, right = float(left_rad_s), float(right_rad_s)
-        if not (math.isfinite(left) and math.isfinite(right)):
-            raise ConfigError(f"wheel speed command must be finite, got {left!r}, {right!r}")
         top = max(abs(left), abs(right))
         if top > self.limits.max_wheel_rad_s:
             scale = self.limits.max_wheel_rad_s / top

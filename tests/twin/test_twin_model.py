@@ -97,6 +97,9 @@ def test_spec_round_trips_to_xml():
         (lambda: EncoderErrors(speed_error_knots_rad_s=5.0), "speed_error_knots_rad_s"),
         (lambda: ChairLimits(max_accel_m_s2=0.0), "max_accel_m_s2"),
         (lambda: ChairTwin(control_dt=0.003), "control_dt"),
+        (lambda: ChairTwin().command_twist(float("nan"), 0.0), "twist command"),
+        (lambda: ChairTwin().command_wheels(1.0, None), "wheel speed command"),
+        (lambda: ChairTwin().reset(x=float("inf")), "reset pose"),
     ],
 )
 def test_impossible_values_raise_config_error_naming_the_parameter(make, name):
