@@ -67,30 +67,18 @@ def _segment_ticks(
         ta, la, ra = t[ok], left[ok], right[ok]
     if ta.shape[0] == 0:
         return None
-    window = profile.speed.kind == "window"
-    if profile.update.every_sample and not window:
+    if profile.update.every_sample and profile.speed.kind == "counts":
         # Every sample is a tick and the reference is the previous one: slices, no gathers.
         span = ta[1:] - ta[:-1]
         wl = (la[1:] - la[:-1]) * rpc / span
         wr = (ra[1:] - ra[:-1]) * rpc / span
         return ta[0], ta[1:], span, wl, wr
-    if profile.update.every_sample:
-        ticks = np.arange(1, ta.shape[0])
-    else:
-        k = profile.update.tick_indices(ta, ta[0])
-        ticks = np.flatnonzero(k[1:] > k[:-1]) + 1
-        last = ta.shape[0] - 1
-        if closed and last > 0 and (ticks.shape[0] == 0 or ticks[-1] != last):
-            ticks = np.append(ticks, last)
+    ticks = profile.update.tick_samples(ta)
+    last = ta.shape[0] - 1
+    if closed and last > 0 and (ticks.shape[0] == 0 or ticks[-1] != last):
+        ticks = np.append(ticks, last)
     prev = np.concatenate(([0], ticks[:-1])).astype(np.intp)
-    if window:
-        oldest = np.searchsorted(ta, ta[ticks] - profile.speed.window_s, side="left")
-        ref = np.minimum(oldest, ticks - 1)
-    else:
-        ref = prev
-    span = ta[ticks] - ta[ref]
-    wl = (la[ticks] - la[ref]) * rpc / span
-    wr = (ra[ticks] - ra[ref]) * rpc / span
+    wl, wr = profile.speed.wheel_speeds(ta, la, ra, ticks, prev, rpc)
     return ta[0], ta[ticks], ta[ticks] - ta[prev], wl, wr
 
 

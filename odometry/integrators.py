@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from odometry.errors import ConfigError
+from odometry.errors import ConfigError, require_number
 
 METHODS = ("euler", "midpoint", "exact_arc")
 
@@ -227,11 +227,7 @@ class Integrator:
     def __post_init__(self) -> None:
         if self.method not in METHODS:
             raise ConfigError(f"integrator.method must be one of {METHODS}, got {self.method!r}")
-        value = self.small_angle_rad
-        if not isinstance(value, int | float) or isinstance(value, bool):
-            raise ConfigError(f"integrator.small_angle_rad must be a number, got {value!r}")
-        if not (math.isfinite(value) and value > 0):
-            raise ConfigError(f"integrator.small_angle_rad must be > 0 and finite, got {value!r}")
+        require_number("integrator", "small_angle_rad", self.small_angle_rad, 0.0, strict=True)
 
     @property
     def step(self) -> StepFn:

@@ -5,6 +5,7 @@ Order in the pipeline (DESIGN.md, "The paper's pipeline as named stages"):
 1. :class:`UpdateInterval`: which samples are update ticks (paper: every 1.0 s).
 2. :class:`SpeedSource`: wheel speeds at a tick, from counts over the whole interval or from a
    short window before the tick held for the interval (a microcontroller reporting rpm).
+   These two live in :mod:`odometry.sampling` and are re-exported here.
 3. :class:`RpmMap`: per-wheel linear tachometer calibration, ``true = gain * measured + offset``.
 4. :class:`Equaliser`: the paper's straight-line filter, both wheels set to their mean when they
    differ by less than a threshold.
@@ -23,98 +24,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from odometry.errors import ConfigError
+from odometry.errors import ConfigError, require_number
+from odometry.sampling import SPEED_SOURCES, TICK_TOLERANCE, SpeedSource, UpdateInterval
 
-SPEED_SOURCES = ("counts", "window")
+__all__ = [
+    "RPM_TO_RAD_S",
+    "SPEED_SOURCES",
+    "TICK_TOLERANCE",
+    "Equaliser",
+    "HeadingGain",
+    "RpmMap",
+    "SpeedSource",
+    "UpdateInterval",
+    "wrap_heading",
+    "wrap_heading_array",
+]
 
 #: rpm to rad/s [rad/s per rpm].
 RPM_TO_RAD_S = 2.0 * math.pi / 60.0
 
-#: Tolerance on the tick grid, as a fraction of the interval [-]: a sample latched at
-#: ``k * interval`` that rounds to just below it still counts as tick ``k``.
-TICK_TOLERANCE = 1e-9
-
 _TWO_PI = 2.0 * math.pi
-
-
-def _require(owner: str, name: str, value: object, minimum: float, strict: bool) -> None:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ConfigError(f"{owner}.{name} must be a number, got {value!r}")
-    ok = value > minimum if strict else value >= minimum
-    if not (math.isfinite(value) and ok):
-        op = ">" if strict else ">="
-        raise ConfigError(f"{owner}.{name} must be {op} {minimum:g} and finite, got {value!r}")
-
-
-@dataclass(frozen=True, slots=True)
-class UpdateInterval:
-    """How often the pose is updated.
-
-    Ticks lie on a grid anchored at the first sample of each epoch: a sample is a tick when
-    ``floor((t - t0) / interval_s)`` exceeds the value at the previous tick. The step then spans
-    the real elapsed time since that tick, so a late sample loses nothing.
-
-    Attributes:
-        interval_s: Update interval [s]; 0 updates at every sample.
-    """
-
-    interval_s: float = 0.02
-
-    def __post_init__(self) -> None:
-        _require("update", "interval_s", self.interval_s, 0.0, strict=False)
-
-    @property
-    def every_sample(self) -> bool:
-        """True when every accepted sample is an update tick."""
-        return self.interval_s == 0
-
-    def tick_index(self, t: float, t0: float) -> int:
-        """Grid index of a time (interval > 0).
-
-        Args:
-            t: Sample time [s].
-            t0: Time of the epoch's first sample [s].
-
-        Returns:
-            ``floor((t - t0) / interval_s)``, counting a time a hair below a grid line as on it.
-        """
-        return math.floor((t - t0) / self.interval_s + TICK_TOLERANCE)
-
-    def tick_indices(self, t: np.ndarray, t0: float) -> np.ndarray:
-        """Array form of :meth:`tick_index`.
-
-        Args:
-            t: Sample times [s].
-            t0: Time of the epoch's first sample [s].
-
-        Returns:
-            Grid indices as floats [-].
-        """
-        return np.floor((t - t0) / self.interval_s + TICK_TOLERANCE)
-
-
-@dataclass(frozen=True, slots=True)
-class SpeedSource:
-    """Where the wheel speeds of an update come from.
-
-    ``"counts"``: counts differenced over the whole update interval; no motion between ticks is
-    lost. ``"window"``: the speed over the last ``window_s`` of samples before the tick (from the
-    oldest sample inside the window, or the previous sample when none is), held for the whole
-    interval, as a microcontroller that reports rpm does. With a 1 s interval a 2 s turn is
-    then judged by two or three instants (DESIGN.md, hypothesis a).
-
-    Attributes:
-        kind: ``"counts"`` or ``"window"``.
-        window_s: Length of the speed-measurement window [s] (``"window"`` only), > 0.
-    """
-
-    kind: str = "counts"
-    window_s: float = 0.1
-
-    def __post_init__(self) -> None:
-        if self.kind not in SPEED_SOURCES:
-            raise ConfigError(f"speed.source must be one of {SPEED_SOURCES}, got {self.kind!r}")
-        _require("speed", "window_s", self.window_s, 0.0, strict=True)
 
 
 def _map_scalar(w: float, gain: float, offset_rad_s: float) -> float:
@@ -150,7 +79,9 @@ class RpmMap:
 
     def __post_init__(self) -> None:
         for side in ("left", "right"):
-            _require("rpm_map", f"{side}_gain", getattr(self, f"{side}_gain"), 0.0, strict=True)
+            require_number(
+                "rpm_map", f"{side}_gain", getattr(self, f"{side}_gain"), 0.0, strict=True
+            )
             offset = getattr(self, f"{side}_offset_rpm")
             if isinstance(offset, bool) or not isinstance(offset, int | float):
                 raise ConfigError(f"rpm_map.{side}_offset_rpm must be a number, got {offset!r}")
@@ -216,7 +147,7 @@ class Equaliser:
     def __post_init__(self) -> None:
         if not isinstance(self.enabled, bool):
             raise ConfigError(f"equaliser.enabled must be true or false, got {self.enabled!r}")
-        _require("equaliser", "threshold_rad_s", self.threshold_rad_s, 0.0, strict=False)
+        require_number("equaliser", "threshold_rad_s", self.threshold_rad_s, 0.0, strict=False)
 
     def apply(self, left_rad_s: float, right_rad_s: float) -> tuple[float, float]:
         """Equalise near-equal wheel speeds.
@@ -263,7 +194,7 @@ class HeadingGain:
     gain: float = 1.0
 
     def __post_init__(self) -> None:
-        _require("heading", "gain", self.gain, 0.0, strict=True)
+        require_number("heading", "gain", self.gain, 0.0, strict=True)
 
     def apply(self, dtheta_rad: float | np.ndarray) -> float | np.ndarray:
         """Scale a heading increment.

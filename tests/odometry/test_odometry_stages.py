@@ -144,3 +144,38 @@ def test_wrapped_heading_stays_in_range():
     # Same angle: the difference is a whole number of turns.
     turns = (theta - wrapped) / (2 * math.pi)
     np.testing.assert_allclose(turns, np.round(turns), atol=1e-9)
+
+
+def test_update_ticks_are_the_first_samples_of_each_slot():
+    # Late, irregular samples; slots of 1 s from t0 = 0: slot indices 0 0 0 1 1 2 2 3, so the
+    # ticks are the first sample of slots 1, 2 and 3 (indices 3, 5, 7).
+    t = np.array([0.0, 0.3, 0.7, 1.05, 1.6, 2.2, 2.9, 3.0])
+    np.testing.assert_array_equal(UpdateInterval(1.0).tick_samples(t), [3, 5, 7])
+    # Every sample after the reference is a tick when the interval is 0.
+    np.testing.assert_array_equal(UpdateInterval(0.0).tick_samples(t), np.arange(1, 8))
+
+
+# A wheel accelerating as counts = 16,000 t^2 at quarter seconds (whole counts 1000 k^2): over
+# [a, b] its mean speed is 16,000 (b^2 - a^2) / (b - a) = 16,000 (a + b) counts/s.
+QUARTERS = np.arange(13) / 4
+ACCEL = 1000 * np.arange(13) ** 2
+TICKS = np.array([4, 8, 12])  # t = 1, 2, 3 s
+PREV = np.array([0, 4, 8])  # t = 0, 1, 2 s
+
+
+@pytest.mark.parametrize(
+    ("source", "starts"),
+    [
+        # Counts over the whole interval: from the previous tick.
+        (SpeedSource("counts"), [0.0, 1.0, 2.0]),
+        # A 0.5 s window: from the oldest sample at most 0.5 s before the tick.
+        (SpeedSource("window", 0.5), [0.5, 1.5, 2.5]),
+        # A window shorter than the sample period holds only the tick: the previous sample.
+        (SpeedSource("window", 0.1), [0.75, 1.75, 2.75]),
+    ],
+)
+def test_speed_source_measures_over_its_span(source, starts):
+    wl, wr = source.wheel_speeds(QUARTERS, ACCEL, -ACCEL, TICKS, PREV, 1.0)
+    expected = 16_000 * (np.array(starts) + QUARTERS[TICKS])
+    np.testing.assert_allclose(wl, expected, rtol=1e-15)
+    np.testing.assert_allclose(wr, -expected, rtol=1e-15)
