@@ -28,9 +28,17 @@ _CYCLE = ((1.0, 0.0), (0.8, 0.5), (0.0, 1.2), (-0.4, 0.0), (0.0, 0.0))
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options: simulated duration and repeats."""
-    parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run")
     parser.add_argument(
-        "--repeats", type=int, default=5, help="runs per case; each 1 s chunk keeps its best"
+        "--seconds",
+        type=float,
+        default=60.0,
+        help="simulated seconds per run (default %(default)g)",
+    )
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=5,
+        help="runs per case (default %(default)d); each 1 s chunk keeps its best",
     )
 
 
