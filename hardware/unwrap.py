@@ -12,6 +12,9 @@ starts whenever continuity with the previous sample cannot be proven:
   clock difference is ambiguous, so counts cannot be trusted to join up.
 
 Device time, never host arrival time, gives ``t``; host time is used only for the gap check.
+A sample the device flagged with a counter fault (a step no wheel can make, such as a reading
+taken at the instant the PCNT counter wrapped) is dropped: the counts are cumulative, so the
+next good sample carries all the travel and a one-sample spike never reaches the pose.
 """
 
 from __future__ import annotations
@@ -61,7 +64,7 @@ class LinkStats:
         discontinuities: Epochs started because time ran backwards or a gap was too long.
         device_dropped: Samples the device flagged as following frames it could not queue.
         sampler_late: Samples the device flagged as latched late.
-        counter_faults: Samples the device flagged with a counter fault.
+        counter_faults: Samples the device flagged with a counter fault, dropped.
     """
 
     samples: int = 0
@@ -123,7 +126,7 @@ class SampleUnwrapper:
                 used only to detect gaps too long to join up; None skips that check.
 
         Returns:
-            The sample, or None for a HELLO, a duplicate or a stale sample.
+            The sample, or None for a HELLO, a duplicate, a stale or a counter-fault sample.
         """
         if frame.__class__ is HelloFrame:
             self.stats.hellos += 1
@@ -147,6 +150,8 @@ class SampleUnwrapper:
             return None
         if flags:
             self._count_flags(flags)
+            if flags & FLAG_COUNTER_FAULT and self._epoch_samples:
+                return None
         if self._epoch_samples:
             t_raw, l_raw, r_raw = self._raw
             dt = (t_us - t_raw) & _U32

@@ -110,6 +110,10 @@ def test_c_sampler_flags(harness):
             "latch 17600 2000 20",  # a 1980-count step: beyond the 1000-count limit
             "dropped",
             "latch 22600 2010 30",
+            # 3 periods late: the wheels may turn 3 x 1000 counts, so 2900 is no fault ...
+            "latch 37600 4910 30",
+            # ... but 3100 counts in 3 periods are (and the sample is late either way).
+            "latch 52600 8010 30",
         ]
     )
     frames = StreamDecoder().feed(bytes.fromhex("".join(x for x in out if x != "ok")))
@@ -120,6 +124,8 @@ def test_c_sampler_flags(harness):
         proto.FLAG_SAMPLER_LATE,
         proto.FLAG_COUNTER_FAULT,
         proto.FLAG_FRAMES_DROPPED,
+        proto.FLAG_SAMPLER_LATE,
+        proto.FLAG_SAMPLER_LATE | proto.FLAG_COUNTER_FAULT,
     ]
 
 

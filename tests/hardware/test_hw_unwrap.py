@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hardware.protocol import FLAG_FIRST_AFTER_BOOT, HelloFrame, SampleFrame
+from hardware.protocol import FLAG_COUNTER_FAULT, FLAG_FIRST_AFTER_BOOT, HelloFrame, SampleFrame
 from hardware.unwrap import SampleUnwrapper, wrap_diff
 from odometry.estimator import OdometryEstimator
 from odometry.profile import profile_from_dict
@@ -78,6 +78,27 @@ def test_duplicates_and_stale_samples_are_dropped():
     a, b = SampleFrame(1, 5000, 1, 1, 0), SampleFrame(2, 5000, 2, 2, 0)
     assert len(push_all(u, [a, a, b])) == 1
     assert (u.stats.duplicates, u.stats.stale) == (1, 1)
+
+
+def test_a_counter_fault_spike_is_dropped_and_loses_no_distance():
+    # A reading taken as the PCNT counter wraps can come out 30000 (the watch-point limit) low
+    # for one sample; the firmware flags it, and the sample after it (a step back up).
+    left = [0, 10, 20, -29970, 40, 50]
+    flags = [0, 0, 0, FLAG_COUNTER_FAULT, FLAG_COUNTER_FAULT, 0]
+    frames = [
+        SampleFrame(k, 5000 * k, v, 2 * k, f)
+        for k, (v, f) in enumerate(zip(left, flags, strict=True))
+    ]
+    u = SampleUnwrapper()
+    samples = push_all(u, frames)
+    # The two flagged samples are gone; the counts around them are whole: 10 per 5 ms.
+    assert [(round(s.t * 1e6), s.left_ticks) for s in samples] == [
+        (0, 0),
+        (5000, 10),
+        (10000, 20),
+        (25000, 50),
+    ]
+    assert (u.stats.counter_faults, u.stats.lost_frames, u.epoch) == (2, 0, 0)
 
 
 def test_new_boot_id_starts_one_new_epoch():

@@ -31,7 +31,7 @@ size_t wc_sampler_latch(wc_sampler_t *s, uint32_t t_us, uint32_t left, uint32_t 
 {
     size_t n = 0;
     wc_sample_t smp;
-    uint32_t period = s->identity.sample_period_us;
+    uint32_t period = s->identity.sample_period_us ? s->identity.sample_period_us : 1u;
 
     if (cap < WC_SAMPLER_OUT_MAX) {
         return 0;
@@ -52,11 +52,15 @@ size_t wc_sampler_latch(wc_sampler_t *s, uint32_t t_us, uint32_t left, uint32_t 
     if (s->first) {
         smp.flags |= WC_FLAG_FIRST_AFTER_BOOT;
     } else {
-        if ((uint32_t)(t_us - s->last_t_us) > period + period / 2u) {
+        uint32_t dt = t_us - s->last_t_us; /* wraps by definition */
+        /* The wheels turn further while a sample is late: the limit scales with the time since
+         * the last one, never below one period (64-bit: a long stall overflows 32 bits). */
+        uint64_t limit = (uint64_t)s->max_step_counts * (dt > period ? dt : period) / period;
+        if (dt > period + period / 2u) {
             smp.flags |= WC_FLAG_SAMPLER_LATE;
         }
-        if (wc_count_step(left, s->last_left) > s->max_step_counts ||
-            wc_count_step(right, s->last_right) > s->max_step_counts) {
+        if (wc_count_step(left, s->last_left) > limit ||
+            wc_count_step(right, s->last_right) > limit) {
             smp.flags |= WC_FLAG_COUNTER_FAULT;
         }
     }

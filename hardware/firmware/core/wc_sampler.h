@@ -21,7 +21,7 @@
 
 typedef struct {
     wc_hello_t identity;      /* boot id, versions, geometry, period; seq and t_us unused */
-    uint32_t max_step_counts; /* a step beyond this between samples is a counter fault */
+    uint32_t max_step_counts; /* most counts per sample period; more is a counter fault */
     uint16_t seq;
     bool first;
     bool hello_sent;

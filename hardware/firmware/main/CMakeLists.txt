@@ -1,5 +1,5 @@
 idf_component_register(
     SRCS "main.c" "../core/wc_protocol.c" "../core/wc_sampler.c"
     INCLUDE_DIRS "../core"
-    REQUIRES driver esp_timer
+    REQUIRES driver esp_timer bootloader_support
 )

@@ -10,11 +10,12 @@
  *   stream, frames are dropped (and flagged), the sampler is never delayed.
  *
  * Not compiled on the development machine (no ESP-IDF there); the logic it calls lives in
- * ../core and is compiled and tested on the host by tests/hardware/test_firmware_host.py.
+ * ../core and is compiled and tested on the host by tests/hardware/test_hw_firmware_host.py.
  */
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "bootloader_random.h"
 #include "driver/gptimer.h"
 #include "driver/pulse_cnt.h"
 #include "driver/uart.h"
@@ -37,7 +38,8 @@
 #define WC_PCNT_LIMIT 30000
 #define WC_UART UART_NUM_0
 #define WC_QUEUE_LEN 64
-/* 140 wheel rpm x 12,000 counts/rev / 60 = 28,000 counts/s; allow 4x that per period. */
+/* 140 wheel rpm x 12,000 counts/rev / 60 = 28,000 counts/s; allow 4x that (the core scales the
+ * per-period limit by the time since the last sample). */
 #define WC_MAX_COUNTS_PER_S 112000u
 
 /* Kconfig leaves a bool that is off undefined. */
@@ -142,11 +144,22 @@ static void uart_task(void *arg)
     }
 }
 
+static uint32_t random_boot_id(void)
+{
+    /* Without Wi-Fi or Bluetooth running, esp_random() is only pseudo-random unless an entropy
+     * source is on: switch the internal one on just for this draw (nothing here uses the ADC). */
+    uint32_t id;
+    bootloader_random_enable();
+    id = esp_random();
+    bootloader_random_disable();
+    return id;
+}
+
 void app_main(void)
 {
     const uint32_t period_us = 1000000u / CONFIG_WC_SAMPLE_RATE_HZ;
     const wc_hello_t identity = {
-        .boot_id = esp_random(),
+        .boot_id = random_boot_id(),
         .reset_reason = (uint8_t)esp_reset_reason(),
         .fw_major = WC_FW_MAJOR,
         .fw_minor = WC_FW_MINOR,
