@@ -217,8 +217,13 @@ def test_in_place_turn_stays_in_place_and_scrubs_with_tyre_width():
         assert math.hypot(truth.x, truth.y) < 0.04
     # A knife-edge tyre rolls without scrub: the wheel kinematics hold, up to the casters' push.
     assert ratios[0.001] == pytest.approx(1.0, abs=0.02)
-    # Wider contacts scrub: the chair turns less than its wheels say.
-    assert 0.85 < ratios[0.02] < 0.99
+    # Wider contacts scrub: the chair turns less than its wheels say. With Coulomb friction the
+    # tread edges at b/2 -+ w/2 balance only with the outer edge rolling and the inner one
+    # sliding, so the chair turns at rim speed / ((b + w) / 2): a ratio of at most b / (b + w),
+    # 0.965 at 20 mm; soft contact creep and the casters' drag take a little more.
+    separation = ChairVariant().wheel_separation_m
+    assert 0.85 < ratios[0.02] < separation / (separation + 0.02)
+    assert ratios[0.04] < separation / (separation + 0.04)
     assert ratios[0.04] < ratios[0.02]
 
 
