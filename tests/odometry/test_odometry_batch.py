@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from odometry import ConfigError, Pose, estimate_batch, estimate_stream, load_profile
@@ -84,7 +84,8 @@ def assert_agree(arrays, profile, start=None):
     return stream
 
 
-@settings(max_examples=150, deadline=None)
+# No deadline and no speed health check: the CI machine has 2 shared cores.
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(steps=st.lists(step, max_size=400), name=st.sampled_from(sorted(PROFILES)))
 def test_streaming_equals_batch_on_random_streams(steps, name):
     assert_agree(build(steps), PROFILES[name])

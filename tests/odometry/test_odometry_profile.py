@@ -92,6 +92,11 @@ def write(tmp_path, text):
             "[geometry]\npulses_per_rev = 600.5\n",
             "[geometry] pulses_per_rev must be a whole number",
         ),
+        # a float where a count is meant, even a whole one, and a bool where a length is
+        ("[geometry]\ndecoding = 4.0\n", "[geometry] decoding must be a whole number, got 4.0"),
+        ("[geometry]\nbelt_ratio = true\n", "[geometry] belt_ratio must be a number, got True"),
+        ("geometry = 0.55\n", "[geometry] must be a table, got 0.55"),
+        ("[rpm_map]\nleft_offset_rpm = false\n", "[rpm_map] left_offset_rpm must be a number"),
         # impossible values
         (
             "[filters]\nequaliser_threshold_rad_s = -1\n",
@@ -111,6 +116,14 @@ def write(tmp_path, text):
             "geometry.wheel_separation_m must be positive and finite, got 0",
         ),
         ("[geometry]\ndecoding = 3\n", "geometry.decoding must be 1, 2 or 4, got 3"),
+        (
+            "[geometry]\nleft_wheel_radius_m = -0.15\n",
+            "geometry.left_wheel_radius_m must be positive and finite, got -0.15",
+        ),
+        (
+            "[geometry]\nseparation_multiplier = nan\n",
+            "[geometry] separation_multiplier must be finite",
+        ),
     ],
 )
 def test_bad_profile_names_file_and_key(tmp_path, text, message):
