@@ -13,6 +13,7 @@ behind the same ``link`` path). Any iterable of samples drives it;
 from __future__ import annotations
 
 import fcntl
+import math
 import os
 import random
 import select
@@ -232,6 +233,8 @@ class VirtualChair:
         """Inject a fault at the next sample (thread-safe); see :data:`FAULT_KINDS`."""
         if kind not in FAULT_KINDS:
             raise ValueError(f"unknown fault {kind!r}; choose from {', '.join(FAULT_KINDS)}")
+        if not 0 <= arg < math.inf:
+            raise ValueError(f"fault {kind}: the argument must be a number >= 0, got {arg}")
         with self._lock:
             self._commands.append(Fault(0.0, kind, arg))
 

@@ -91,11 +91,11 @@ class _Status:
         self._next = now + (_TTY_PERIOD_S if self.tty else _FILE_PERIOD_S)
         p, tw = session.estimator.pose, session.estimator.twist
         s = source.stats()
-        counts = "-" if sample is None else f"{sample.left_ticks} R={sample.right_ticks}"
+        counts = "L=- R=-" if sample is None else f"L={sample.left_ticks} R={sample.right_ticks}"
         line = (
             f"t={p.t:9.3f} s  x={p.x:8.3f} m  y={p.y:8.3f} m  "
             f"heading={math.degrees(p.heading):7.2f} deg  v={tw.v:6.3f} m/s  "
-            f"w={tw.omega:6.3f} rad/s  counts L={counts}  epoch={session.last_epoch}  "
+            f"w={tw.omega:6.3f} rad/s  counts {counts}  epoch={session.last_epoch}  "
             f"frames={s['frames']} lost={s['lost_frames']} crc={s['rejected_crc']} "
             f"reconnects={s['reconnects']}"
         )

@@ -1,7 +1,8 @@
 """``wheelchair-sim virtual-chair SCENARIO``: the twin on a pseudo-terminal, as the ESP32.
 
 Prints the port to pass to ``wheelchair-sim live --port``; faults are typed on stdin while it
-runs: ``garbage N``, ``drop N``, ``reboot [DOWN_S]``, ``unplug [SECONDS]``.
+runs: ``garbage [N]`` (N random bytes, 64), ``drop [N]`` (frames, 1), ``reboot [DOWN_S]`` (0.3 s
+down) and ``unplug [SECONDS]`` (2 s).
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ def _read_commands(chair: object) -> None:
             arg = (
                 float(words[1])
                 if len(words) > 1
-                else {"reboot": 0.3, "unplug": 2.0}.get(words[0], 0.0)
+                else {"garbage": 64, "drop": 1, "reboot": 0.3, "unplug": 2.0}.get(words[0], 0.0)
             )
             chair.command(words[0], arg)
             print(f"fault: {words[0]} {arg:g}", flush=True)
@@ -73,13 +74,15 @@ def run(args: argparse.Namespace) -> int:
     print(f"run:  wheelchair-sim live --port {link}")
     if not args.no_wait:
         print("the scenario starts when a reader opens the port")
-    print("faults on stdin: garbage N | drop N | reboot [DOWN_S] | unplug [SECONDS]", flush=True)
+    print("faults on stdin: garbage [N] | drop [N] | reboot [DOWN_S] | unplug [SECONDS]")
+    sys.stdout.flush()
     threading.Thread(target=_read_commands, args=(chair,), daemon=True).start()
     try:
         chair.start()
         while not chair.done.wait(0.5):
             pass
-        print(f"scenario finished: {chair.stats}; Ctrl-C closes the port", flush=True)
+        counts = ", ".join(f"{k}={v}" for k, v in chair.stats.items() if v)
+        print(f"scenario finished: {counts}; Ctrl-C closes the port", flush=True)
         threading.Event().wait()
     except KeyboardInterrupt:
         pass
