@@ -243,7 +243,7 @@ def profile_to_toml_dict(profile: Profile) -> dict[str, Any]:
         profile: The profile to serialise.
 
     Returns:
-        Nested dicts of str, float and bool only (write them with ``tomli_w.dumps``).
+        Nested dicts of str, int, float and bool only (write them with ``tomli_w.dumps``).
     """
     doc: dict[str, Any] = {"name": profile.name, "description": profile.description}
     for section, keys in _SCHEMA.items():
