@@ -158,11 +158,25 @@ class RawLogWriter:
 
 
 def read_header(path: str | Path) -> dict | None:
-    """The metadata of a raw log, or None for a bare byte dump."""
-    with open(path, "rb") as f:
-        if f.read(len(MAGIC)) != MAGIC:
-            return None
-        return json.loads(f.readline())
+    """The metadata of a raw log, or None for a bare byte dump.
+
+    Raises:
+        ConfigError: The file cannot be read, or its metadata line is not a JSON object.
+    """
+    try:
+        with open(path, "rb") as f:
+            if f.read(len(MAGIC)) != MAGIC:
+                return None
+            line = f.readline()
+    except OSError as exc:
+        raise ConfigError(f"cannot read raw log {path}: {exc.strerror or exc}") from None
+    try:
+        header = json.loads(line)
+    except ValueError:
+        header = None
+    if not isinstance(header, dict):
+        raise ConfigError(f"raw log {path}: the metadata line is not a JSON object")
+    return header
 
 
 def read_records(path: str | Path) -> Iterator[Record]:

@@ -38,6 +38,8 @@ _HALF_U32 = 0x80000000
 #: Longest gap [s] across which counts and time are joined up (the 32-bit microsecond
 #: clock's half range is 2147 s, so anything below it is unambiguous).
 DEFAULT_MAX_GAP_S = 1800.0
+#: ``max_gap_s`` must stay below this [s]: half the 32-bit microsecond clock's range.
+MAX_GAP_LIMIT_S = _HALF_U32 / 1e6
 
 
 def wrap_diff(new: int, old: int, bits: int) -> int:
@@ -87,7 +89,7 @@ class SampleUnwrapper:
     """
 
     def __init__(self, max_gap_s: float = DEFAULT_MAX_GAP_S) -> None:
-        if not 0 < max_gap_s < _HALF_U32 / 1e6:
+        if not 0 < max_gap_s < MAX_GAP_LIMIT_S:
             raise ConfigError(f"max_gap_s must be in (0, 2147) s, got {max_gap_s!r}")
         self._max_gap_us = int(max_gap_s * 1e6)
         self._max_gap_s = max_gap_s

@@ -6,6 +6,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from hardware.serial_source import SerialSource
 from odometry.samples import EncoderSample
 from wheelchair_sim.cli import main
@@ -23,6 +25,44 @@ def test_live_with_a_missing_port_is_one_clear_line(tmp_path, capsys):
 def test_replay_of_a_missing_log_is_one_clear_line(tmp_path, capsys):
     assert main(["replay", str(tmp_path / "nope.wcraw")]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["live", "--port", "p", "--baud", "0"], "--baud must be positive"),
+        (["live", "--port", "p", "--duration", "-1"], "--duration must be positive"),
+        # 2147 s is half the 32-bit microsecond clock: beyond it a gap is ambiguous.
+        (["live", "--port", "p", "--max-gap-s", "3000"], "--max-gap-s must be in (0, 2147) s"),
+        (["replay", "LOG", "--max-gap-s", "0"], "--max-gap-s must be in (0, 2147) s"),
+        (["replay", "BADHEADER"], "the metadata line is not a JSON object"),
+        (["replay", "DIR"], "is not a file"),
+    ],
+)
+def test_bad_options_and_logs_are_one_clear_line(tmp_path, monkeypatch, capsys, argv, message):
+    monkeypatch.chdir(tmp_path)  # where `live` would put its default logs/ folder
+    log = tmp_path / "run.wcraw"
+    log.write_bytes(proto_frames())
+    bad = tmp_path / "bad.wcraw"
+    bad.write_bytes(b"WCRAWLOG1\n{not json\n")
+    names = {"LOG": str(log), "BADHEADER": str(bad), "DIR": str(tmp_path)}
+    assert main([names.get(a, a) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+    assert not (tmp_path / "logs").exists()  # checked before any log is opened
+
+
+def proto_frames():
+    from hardware.protocol import encode_sample
+
+    return b"".join(encode_sample(k, 5000 * k, k, k) for k in range(10))
+
+
+def test_replay_of_bytes_with_no_frames_says_so(tmp_path, capsys):
+    junk = tmp_path / "junk.bin"
+    junk.write_bytes(bytes(range(1, 256)) * 4)
+    assert main(["replay", str(junk)]) == 0
+    assert "no encoder frames in it" in capsys.readouterr().out
 
 
 def test_live_status_into_a_pipe_only_when_it_changed(monkeypatch, capsys):

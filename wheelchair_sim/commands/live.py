@@ -139,6 +139,7 @@ def run(args: argparse.Namespace) -> int:
     from hardware.rawlog import RawLogWriter
     from hardware.serial_source import PortError, SerialSource
     from hardware.session import OdometrySession
+    from hardware.unwrap import MAX_GAP_LIMIT_S
     from odometry.errors import ConfigError
     from odometry.profile import load_profile
 
@@ -146,6 +147,9 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"--baud must be positive, got {args.baud}")
     if args.duration is not None and args.duration <= 0:
         raise ConfigError(f"--duration must be positive, got {args.duration}")
+    if args.max_gap_s is not None and not 0 < args.max_gap_s < MAX_GAP_LIMIT_S:
+        limit = f"(0, {MAX_GAP_LIMIT_S:.0f}) s"
+        raise ConfigError(f"--max-gap-s must be in {limit}, got {args.max_gap_s}")
     profile = load_profile(args.profile)
     status = _Status(args.quiet)
     # Everything that can fail on bad input fails before the log and the port are opened.

@@ -31,15 +31,24 @@ def run(args: argparse.Namespace) -> int:
     """Replay the log and print what it held and where the chair ended."""
     from hardware.rawlog import RawLogReplay, read_header
     from hardware.session import OdometrySession
-    from hardware.unwrap import DEFAULT_MAX_GAP_S
+    from hardware.unwrap import DEFAULT_MAX_GAP_S, MAX_GAP_LIMIT_S
     from odometry.errors import ConfigError
     from odometry.profile import load_profile
 
-    if not args.log.is_file():
+    if not args.log.exists():
         raise ConfigError(f"raw log {args.log} does not exist")
+    if not args.log.is_file():
+        raise ConfigError(f"raw log {args.log} is not a file")
+    if args.max_gap_s is not None and not 0 < args.max_gap_s < MAX_GAP_LIMIT_S:
+        limit = f"(0, {MAX_GAP_LIMIT_S:.0f}) s"
+        raise ConfigError(f"--max-gap-s must be in {limit}, got {args.max_gap_s}")
     profile = load_profile(args.profile)
     header = read_header(args.log) or {}
-    max_gap_s = args.max_gap_s or header.get("max_gap_s", DEFAULT_MAX_GAP_S)
+    max_gap_s = args.max_gap_s
+    if max_gap_s is None:
+        max_gap_s = header.get("max_gap_s", DEFAULT_MAX_GAP_S)
+        if not isinstance(max_gap_s, int | float):
+            raise ConfigError(f"raw log {args.log}: max_gap_s in its header is not a number")
     replay = RawLogReplay(args.log, max_gap_s)
     session = OdometrySession(profile, poses_path=args.poses, keep_rows=False)
     try:
@@ -60,6 +69,8 @@ def run(args: argparse.Namespace) -> int:
         f"heading={math.degrees(p.heading):.2f} deg"
     )
     print("link: " + ", ".join(f"{k}={v}" for k, v in stats.items() if v))
+    if not samples:
+        print("no encoder frames in it: is it a raw log (or byte dump) of the chair's stream?")
     if args.poses is not None:
         print(f"poses: {args.poses}")
     return 0
