@@ -14,7 +14,6 @@ import math
 import numbers
 
 import mujoco
-import numpy as np
 
 from odometry.errors import ConfigError
 from odometry.geometry import ChairGeometry
@@ -198,12 +197,16 @@ class ChairTwin:
 
     @property
     def tipped(self) -> bool:
-        """True when the chassis leans more than 30 degrees from the floor's normal."""
+        """True when the chassis leans more than 30 degrees from the floor's normal.
+
+        A slope tilts gravity, not the floor, so the floor's normal is the world z axis: a
+        chair standing square on a steep ramp is not tipped; one rolled onto its anti-tippers
+        or over a sill is.
+        """
         if self._free < 0:
             return False
-        up = self.data.xmat[self.model.body("chassis").id].reshape(3, 3)[:, 2]
-        g = self.model.opt.gravity
-        return float(-up @ g / np.linalg.norm(g)) < math.cos(math.radians(30.0))
+        up_z = self.data.xmat[self.model.body("chassis").id].reshape(3, 3)[2, 2]
+        return float(up_z) < math.cos(math.radians(30.0))
 
     def truth(self) -> TruthState:
         """Ground truth at ``base_link`` (odom frame = world frame), from the current qpos."""

@@ -1,5 +1,6 @@
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -242,3 +243,19 @@ def test_slip_rises_on_a_low_friction_floor_under_hard_acceleration():
             assert max(twin.slip_ratios) > 0.3
     assert abs(slips[0.8]) < 0.02
     assert slips[0.08] > 0.5
+
+
+def test_tipping_is_measured_from_the_floor_not_from_gravity():
+    # On a 0.35 rad (20 degree) ramp the chair, braked, rocks back onto its anti-tippers: about
+    # 10 degrees from the floor but 30 from the vertical. That is a chair standing on a ramp,
+    # not a chair that tipped over, so `tipped` (> 30 degrees from the floor's normal) is False.
+    twin = ChairTwin(ChairVariant(slope_rad=0.35))
+    for _ in range(50):
+        twin.step()
+    assert not twin.tipped
+    # The same chair rolled 45 degrees onto its side is tipped: cos(45 deg) < cos(30 deg).
+    adr = twin.model.jnt_qposadr[twin.model.joint("root").id]
+    half = math.radians(45.0) / 2
+    twin.data.qpos[adr + 3 : adr + 7] = (math.cos(half), math.sin(half), 0.0, 0.0)
+    mujoco.mj_forward(twin.model, twin.data)
+    assert twin.tipped

@@ -107,8 +107,8 @@ class WheelchairNavEnv(gym.Env):
     The odometry estimate comes within `goal_radius_m` of the last waypoint (the chair
     believes it has arrived; `info["is_success"]` says whether the true pose is within
     `goal_radius_m` too), or the chair tips over (chassis more than 30 degrees from the
-    vertical; a slope's angle counts, so on a 0.35 rad (20 degree) slope leaning back onto the
-    anti-tippers, about 10 degrees, counts as tipping). `info["tipped"]` says which.
+    floor's normal; a chair standing on a steep ramp, even rocked back onto its anti-tippers,
+    is not tipped). `info["tipped"]` says which.
 
     ### Truncation
     Simulated time reaches `time_limit_s` (30 s for `"goal"`, 90 s for `"square"`).
