@@ -92,7 +92,7 @@ def test_live_status_into_a_pipe_only_when_it_changed(monkeypatch, capsys):
 
 
 LIVE_WITHOUT_SIM = """
-import sys, threading
+import sys
 class Block:
     def find_spec(self, name, path=None, target=None):
         if name.split(".")[0] in ("mujoco", "rerun", "gymnasium", "matplotlib"):
@@ -101,8 +101,8 @@ sys.meta_path.insert(0, Block())
 from odometry.samples import EncoderSample
 from wheelchair_sim.cli import main
 from wheelchair_sim.virtual_chair import VirtualChair
-chair = VirtualChair([EncoderSample(0.005 * k, 60 * k, 68 * k) for k in range(1, 200)], speed=2)
-threading.Timer(0.2, chair.start).start()
+samples = [EncoderSample(0.005 * k, 60 * k, 68 * k) for k in range(1, 200)]
+chair = VirtualChair(samples, speed=2, wait_for_reader=True).start()  # streams once live reads
 code = main(["live", "--port", chair.port, "--duration", "1.0", "--no-log", "--quiet"])
 chair.close()
 sys.exit(code)
@@ -120,7 +120,8 @@ def test_live_needs_only_the_hardware_extra():
 
 def test_virtual_chair_command_serves_a_scenario_and_takes_fault_commands(tmp_path):
     link = tmp_path / "ttyVCHAIR0"
-    cmd = [sys.executable, "-m", "wheelchair_sim", "virtual-chair", "turn-90", "--speed", "3"]
+    # Real time: the 6 s scenario leaves ample time for the typed reboot to land within it.
+    cmd = [sys.executable, "-m", "wheelchair_sim", "virtual-chair", "turn-90"]
     proc = subprocess.Popen(
         [*cmd, "--link", str(link)],
         stdin=subprocess.PIPE,

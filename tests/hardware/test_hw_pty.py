@@ -50,7 +50,7 @@ EVERY_SAMPLE = profile_from_dict({"update": {"interval_s": 0.0}})
 
 
 def run_through_pty(chair, link=None, profile=None, quiet_s=0.4, timeout_s=20.0):
-    """Read the chair's pty with the serial source until the chair is done and it is quiet."""
+    """Read the chair's pty with the serial source until the chair is done and all is read."""
     source = SerialSource(link or chair.port, backoff_s=(0.02, 0.1))
     session = OdometrySession(profile or load_profile("default"))
     received = []
@@ -65,6 +65,8 @@ def run_through_pty(chair, link=None, profile=None, quiet_s=0.4, timeout_s=20.0)
                 received.append(s)
                 session.feed(s)
                 last = time.monotonic()
+            elif chair.unread_bytes():
+                last = time.monotonic()  # the reader is behind, however loaded the machine
             elif chair.done.is_set() and time.monotonic() - last > quiet_s:
                 break
     finally:
