@@ -88,7 +88,7 @@ def test_live_status_into_a_pipe_only_when_it_changed(monkeypatch, capsys):
     status.tick(session, source, sample, force=True)  # the final line at the end of a run
     lines = capsys.readouterr().out.splitlines()
     assert len(lines) == 2 and "frames=10" in lines[0] and "frames=11" in lines[1]
-    assert "counts L=100 R=120" in lines[0]
+    assert "L=100 R=120" in lines[0]
 
 
 LIVE_WITHOUT_SIM = """

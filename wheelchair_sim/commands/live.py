@@ -92,12 +92,12 @@ class _Status:
         p, tw = session.estimator.pose, session.estimator.twist
         s = source.stats()
         counts = "L=- R=-" if sample is None else f"L={sample.left_ticks} R={sample.right_ticks}"
+        # Most wanted first: a terminal of 80 columns still shows the pose and the counts.
         line = (
-            f"t={p.t:9.3f} s  x={p.x:8.3f} m  y={p.y:8.3f} m  "
-            f"heading={math.degrees(p.heading):7.2f} deg  v={tw.v:6.3f} m/s  "
-            f"w={tw.omega:6.3f} rad/s  counts {counts}  epoch={session.last_epoch}  "
-            f"frames={s['frames']} lost={s['lost_frames']} crc={s['rejected_crc']} "
-            f"reconnects={s['reconnects']}"
+            f"t={p.t:.2f} s  x={p.x:.3f} y={p.y:.3f} m  heading={math.degrees(p.heading):.1f} deg"
+            f"  {counts}  v={tw.v:.2f} m/s w={tw.omega:.2f} rad/s  epoch={session.last_epoch}"
+            f" frames={s['frames']} lost={s['lost_frames']} crc={s['rejected_crc']}"
+            f" reconnects={s['reconnects']}"
         )
         if self.tty:
             width = shutil.get_terminal_size().columns - 1
