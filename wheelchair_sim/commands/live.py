@@ -122,7 +122,7 @@ def _open_rerun(args: argparse.Namespace, status: _Status) -> tuple[object, obje
     return rerun_bridge, rec
 
 
-def _stop_on_sigterm() -> object:
+def stop_on_sigterm() -> object:
     """Make SIGTERM (``kill``, a service manager) end the run like Ctrl-C, with its summary."""
 
     def handler(signum: int, frame: object) -> None:
@@ -190,7 +190,7 @@ def run(args: argparse.Namespace) -> int:
     if log_path is not None:
         status.event(f"raw log: {log_path}")
     deadline = math.inf if args.duration is None else time.monotonic() + args.duration
-    previous_sigterm = _stop_on_sigterm()
+    previous_sigterm = stop_on_sigterm()
     warned = False
     sample = last = None
     next_flush = time.monotonic() + 1.0

@@ -54,6 +54,7 @@ def _read_commands(chair: object) -> None:
 def run(args: argparse.Namespace) -> int:
     """Stream the scenario into the pty until it ends, then hold the port until Ctrl-C."""
     from odometry.errors import ConfigError
+    from wheelchair_sim.commands.live import stop_on_sigterm
     from wheelchair_sim.runner import simulate_samples
     from wheelchair_sim.scenario import load_scenario
     from wheelchair_sim.virtual_chair import VirtualChair
@@ -77,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
     print("faults on stdin: garbage [N] | drop [N] | reboot [DOWN_S] | unplug [SECONDS]")
     sys.stdout.flush()
     threading.Thread(target=_read_commands, args=(chair,), daemon=True).start()
+    stop_on_sigterm()  # `kill` removes the pty and its link too, like Ctrl-C
     try:
         chair.start()
         while not chair.done.wait(0.5):
