@@ -40,3 +40,22 @@ def test_every_subcommand_has_help():
     assert sub.choices, "no subcommand was discovered"
     for name, p in sub.choices.items():
         assert p.description, f"subcommand {name} has no description"
+
+
+def test_a_command_whose_optional_package_is_missing_says_which_extra_to_install():
+    # The chair's computer installs only the hardware extra: `run` needs mujoco. Block its
+    # import in a fresh interpreter, as if it were not installed.
+    code = (
+        "import sys\n"
+        "class Block:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name.split('.')[0] == 'mujoco':\n"
+        "            raise ModuleNotFoundError(f'No module named {name!r}', name=name)\n"
+        "sys.meta_path.insert(0, Block())\n"
+        "from wheelchair_sim.cli import main\n"
+        "sys.exit(main(['run', 'square-6x6', '--no-recording']))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and "Traceback" not in out.stderr
+    assert "needs mujoco" in out.stderr and 'pip install -e ".[sim]"' in out.stderr

@@ -24,6 +24,18 @@ def _command_modules() -> list[ModuleType]:
     return sorted((m for m in mods if hasattr(m, "NAME")), key=lambda m: getattr(m, "ORDER", 50))
 
 
+#: Optional packages, by import name, and the extra of ``wheelchair-sim`` that installs them.
+EXTRAS = {
+    "mujoco": "sim",
+    "gymnasium": "sim",
+    "rerun": "sim",
+    "matplotlib": "sim",
+    "tomli_w": "sim",
+    "serial": "hardware",
+    "cobs": "hardware",
+}
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every discovered subcommand."""
     parser = argparse.ArgumentParser(
@@ -47,8 +59,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     Returns:
         The exit code: 0 on success, 1 when a run finished but an output could not be
-        written (each failure one line on stderr; what was written stays), 2 for bad input
-        (one line on stderr), 130 on Ctrl-C.
+        written (each failure one line on stderr; what was written stays), 2 for bad input or
+        a missing optional package (one line on stderr), 130 on Ctrl-C.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -59,6 +71,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args._run(args) or 0)
     except ConfigError as exc:
         print(f"wheelchair-sim {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as exc:
+        top = (exc.name or "").split(".")[0]
+        if top not in EXTRAS:
+            raise
+        print(
+            f"wheelchair-sim {args.command}: error: this command needs {top}, which is not "
+            f'installed; install it with: pip install -e ".[{EXTRAS[top]}]"',
+            file=sys.stderr,
+        )
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
