@@ -4,202 +4,72 @@ A driver's :meth:`Driver.script` is a generator: each time it yields, it has iss
 command for the next control period, and the runner steps the twin once. Drivers steer by the
 twin's ground truth (``twin.truth()``), as a person watching the tape on the floor does, never
 by the odometry. They record what the tables need: the time each mark was reached, and
-measurement windows (:class:`Phase`) for turns, wheel-speed runs and stand steps.
+measurement windows (:class:`Phase`) for turns, wheel-speed runs and stand steps. The moves
+they are made of live in :mod:`wheelchair_sim.driver_moves`.
+
+Waypoint and segment drivers vary from trial to trial as a person does
+(:mod:`wheelchair_sim.driver_variation`): each mark or segment gets a :class:`Leg` of draws
+(speed, turn rate, heading error, stop offsets, pauses, durations) from the trial's random
+stream. Wheel-speed segments, measured segments and the stand are exact: their command is what
+the experiment measures.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from wheelchair_sim.driver_moves import Driver, Phase, wrap
+from wheelchair_sim.driver_variation import Leg, stop_targets
 from wheelchair_sim.scenario_driver import DriverSpec, Segment
 
-#: Below these the chair counts as standing [m/s], [rad/s].
-STILL_V_M_S = 0.01
-STILL_OMEGA_RAD_S = 0.02
-#: Slowest commanded speed and turn rate near a target, so the chair always arrives [m/s, rad/s].
-CREEP_V_M_S = 0.05
-CREEP_OMEGA_RAD_S = 0.05
-#: Steering of the line follower: gain on heading error [1/s], look-ahead [m], rate cap [rad/s].
-STEER_GAIN = 1.5
-LOOKAHEAD_M = 0.8
-STEER_MAX_RAD_S = 0.5
-#: Planned angular deceleration of a turn per unit of its peak rate [1/s], and the lag of
-#: the drive train from command to yaw rate that a turn allows for when it lets go [s].
-TURN_DECEL_PER_S = 1.5
-TURN_LAG_S = 0.1
-#: Longest a stop waits for the chair to stand still [s].
-STOP_TIMEOUT_S = 3.0
-
-
-def wrap(angle: float) -> float:
-    """``angle`` wrapped to (-pi, pi] [rad]."""
-    a = math.fmod(angle + math.pi, 2.0 * math.pi)
-    a = a + 2.0 * math.pi if a <= 0.0 else a
-    return a - math.pi
-
-
-@dataclass
-class Phase:
-    """A measurement window of the script.
-
-    Attributes:
-        kind: ``"turn"`` (heading table), ``"wheels"`` (wheel-speed table) or ``"stand"``
-            (rpm table).
-        label: Free text.
-        t0: Window start [s].
-        t1: Window end [s].
-        command: The commanded value: turn [deg], wheel speeds (left, right) [rad/s] or rpm.
-    """
-
-    kind: str
-    label: str
-    t0: float
-    t1: float
-    command: Any
-
-
-class Driver:
-    """Base driver: start delay, the kind's script, end stop.
-
-    Args:
-        spec: The scenario's driver spec.
-        dt: Control period [s].
-        rng: Random generator of this trial (draws the start delay).
-    """
-
-    def __init__(self, spec: DriverSpec, dt: float, rng: np.random.Generator) -> None:
-        self.spec = spec
-        self.dt = dt
-        low, high = spec.start_delay_s
-        self.start_delay_s = float(rng.uniform(low, high)) if high > low else low
-        self.events: list[tuple[float, str]] = []
-        self.phases: list[Phase] = []
-        #: ``(t [s], (x, y))`` of each mark reached, for the corner table.
-        self.corners: list[tuple[float, tuple[float, float]]] = []
-        #: Whether the whole script ran (False when the trial's time limit cut it short).
-        self.finished = False
-
-    def script(self, twin: Any) -> Iterator[None]:
-        """The whole drive; yields once per control period after commanding it."""
-        yield from self.hold(twin, self.start_delay_s)
-        yield from self.body(twin)
-        yield from self.hold(twin, self.spec.end_stop_s)
-        self.finished = True
-        self.events.append((twin.time, "script finished"))
-
-    def body(self, twin: Any) -> Iterator[None]:
-        """The kind-specific part of the script."""
-        raise NotImplementedError
-
-    def hold(self, twin: Any, seconds: float) -> Iterator[None]:
-        """Command standstill for ``seconds`` [s]."""
-        for _ in range(round(seconds / self.dt)):
-            twin.command_twist(0.0, 0.0)
-            yield
-
-    def stop(self, twin: Any) -> Iterator[None]:
-        """Command standstill until the chair stands (at most STOP_TIMEOUT_S)."""
-        for _ in range(round(STOP_TIMEOUT_S / self.dt)):
-            s = twin.truth()
-            if abs(s.v) < STILL_V_M_S and abs(s.omega) < STILL_OMEGA_RAD_S:
-                return
-            twin.command_twist(0.0, 0.0)
-            yield
-
-    def turn_by(self, twin: Any, delta: float, rate_max: float, tol: float) -> Iterator[None]:
-        """Turn in place by ``delta`` [rad] of true heading, at most ``rate_max`` [rad/s].
-
-        The rate follows sqrt(2 alpha |error|) so the chair slows into the target (alpha =
-        TURN_DECEL_PER_S * rate_max, well inside what the motors deliver), and the command
-        drops to zero once the chair would coast into the tolerance within the drive train's
-        lag. An overshoot beyond the tolerance is turned back, as a person would.
-        """
-        alpha = TURN_DECEL_PER_S * rate_max
-        done, last = 0.0, twin.truth().heading
-        limit = round((abs(delta) / rate_max + 10.0) / self.dt)
-        for _ in range(limit):
-            s = twin.truth()
-            done += wrap(s.heading - last)
-            last = s.heading
-            err = delta - done
-            coasting = err * s.omega > 0 and abs(err) < abs(s.omega) * TURN_LAG_S + tol
-            if abs(err) < tol or coasting:
-                if abs(err) < tol and abs(s.omega) < STILL_OMEGA_RAD_S:
-                    break
-                twin.command_twist(0.0, 0.0)
-                yield
-                continue
-            rate = max(CREEP_OMEGA_RAD_S, min(rate_max, math.sqrt(2.0 * alpha * abs(err))))
-            twin.command_twist(0.0, math.copysign(rate, err))
-            yield
-        yield from self.stop(twin)
-
-    def drive_to(
-        self, twin: Any, mark: tuple[float, float], speed: float, accel: float, tol: float
-    ) -> Iterator[None]:
-        """Drive straight to ``mark`` along the line from here, slowing to stop on it.
-
-        Steering aims at a point LOOKAHEAD_M ahead on the line (a person following tape),
-        so the chair comes back to the line rather than cutting towards the mark.
-        """
-        s = twin.truth()
-        x0, y0 = s.x, s.y
-        dx, dy = mark[0] - x0, mark[1] - y0
-        length = math.hypot(dx, dy)
-        if length <= tol:
-            return
-        ux, uy = dx / length, dy / length
-        line_heading = math.atan2(uy, ux)
-        limit = round((length / CREEP_V_M_S + 10.0) / self.dt)
-        for _ in range(limit):
-            s = twin.truth()
-            rx, ry = s.x - x0, s.y - y0
-            remaining = length - (rx * ux + ry * uy)
-            if remaining <= tol:
-                break
-            cross = ux * ry - uy * rx
-            v = max(CREEP_V_M_S, min(speed, math.sqrt(2.0 * accel * remaining)))
-            desired = line_heading - math.atan2(cross, LOOKAHEAD_M)
-            omega = STEER_GAIN * wrap(desired - s.heading)
-            twin.command_twist(v, max(-STEER_MAX_RAD_S, min(STEER_MAX_RAD_S, omega)))
-            yield
-        yield from self.stop(twin)
+__all__ = ["Driver", "Phase", "SegmentDriver", "StandDriver", "WaypointDriver", "make_driver"]
 
 
 class WaypointDriver(Driver):
     """A person driving mark to mark: stop, turn in place to face the next mark, drive, stop."""
 
+    def leg_count(self) -> int:
+        """One leg per mark."""
+        return len(self.spec.waypoints.marks)
+
     def body(self, twin: Any) -> Iterator[None]:
-        """Visit every mark in order."""
+        """Visit every mark in order, stopping where this trial's person stops."""
         w = self.spec.waypoints
         rate = math.radians(w.turn_rate_deg_s)
         tol = math.radians(w.heading_tolerance_deg)
-        for k, mark in enumerate(w.marks, start=1):
+        targets = stop_targets(self.spec.start[:2], w.marks, self.legs)
+        plan = zip(w.marks, targets, self.legs, strict=True)
+        for k, (mark, target, leg) in enumerate(plan, start=1):
             s = twin.truth()
-            if math.hypot(mark[0] - s.x, mark[1] - s.y) > w.tolerance_m:
-                bearing = math.atan2(mark[1] - s.y, mark[0] - s.x)
-                error = wrap(bearing - s.heading)
+            if math.hypot(target[0] - s.x, target[1] - s.y) > w.tolerance_m:
+                bearing = math.atan2(target[1] - s.y, target[0] - s.x)
+                # The person lines up with the mark only as well as they can judge it.
+                error = wrap(bearing - s.heading) + math.radians(leg.heading_error_deg)
                 if abs(error) > tol:
-                    yield from self.turn_by(twin, error, rate, tol)
-                yield from self.drive_to(twin, mark, w.speed_m_s, w.accel_m_s2, w.tolerance_m)
-            yield from self.hold(twin, w.stop_s)
+                    yield from self.turn_by(twin, error, rate * leg.turn_rate_factor, tol)
+                speed = w.speed_m_s * leg.speed_factor
+                yield from self.drive_to(twin, target, speed, w.accel_m_s2, w.tolerance_m)
+            yield from self.hold(twin, w.stop_s * leg.pause_factor)
             if w.corners:
-                self.corners.append((twin.time, mark))
+                self.corners.append((twin.time, mark, target))
             self.events.append((twin.time, f"mark {k} reached ({mark[0]:g}, {mark[1]:g})"))
 
 
 class SegmentDriver(Driver):
     """A scripted joystick: twists, wheel speeds and closed-loop turns, one after another."""
 
+    def leg_count(self) -> int:
+        """One leg per segment (wheel-speed and measured segments then ignore theirs)."""
+        return len(self.spec.segments)
+
     def body(self, twin: Any) -> Iterator[None]:
         """Play every segment; a turn's window lasts until the next motion starts."""
         open_turns: list[Phase] = []
-        for k, seg in enumerate(self.spec.segments, start=1):
+        for k, (seg, leg) in enumerate(zip(self.spec.segments, self.legs, strict=True), start=1):
             if not _is_idle(seg):
                 for phase in open_turns:
                     phase.t1 = twin.time
@@ -212,17 +82,18 @@ class SegmentDriver(Driver):
                 open_turns.append(phase)
                 yield from self.turn_by(
                     twin,
-                    math.radians(seg.turn_deg),
-                    math.radians(seg.omega_deg_s),
+                    math.radians(seg.turn_deg + leg.heading_error_deg),
+                    math.radians(seg.omega_deg_s * leg.turn_rate_factor),
                     0.2 * math.pi / 180,
                 )
                 self.events.append((twin.time, f"{label}: turn finished"))
                 continue
-            for _ in range(round(seg.duration_s / self.dt)):
+            duration, v, omega_deg_s = _as_driven(seg, leg)
+            for _ in range(round(duration / self.dt)):
                 if seg.left_rad_s is not None:
                     twin.command_wheels(seg.left_rad_s, seg.right_rad_s)
                 else:
-                    twin.command_twist(seg.v_m_s, math.radians(seg.omega_deg_s))
+                    twin.command_twist(v, math.radians(omega_deg_s))
                 yield
             if seg.measure:
                 command = (
@@ -239,6 +110,23 @@ class SegmentDriver(Driver):
         yield from super().script(twin)
         for phase in getattr(self, "_open_turns", []):
             phase.t1 = twin.time
+
+
+def _as_driven(seg: Segment, leg: Leg) -> tuple[float, float, float]:
+    """Duration [s], speed [m/s] and yaw rate [deg/s] of a timed segment as this trial drives it.
+
+    A joystick twist varies; wheel speeds (a controller's command) and measured segments (a
+    table row's command) are exact, and an idle segment is a pause.
+    """
+    if seg.measure or seg.left_rad_s is not None:
+        return seg.duration_s, seg.v_m_s, seg.omega_deg_s
+    if _is_idle(seg):
+        return seg.duration_s * leg.pause_factor, seg.v_m_s, seg.omega_deg_s
+    return (
+        seg.duration_s * leg.duration_factor,
+        seg.v_m_s * leg.speed_factor,
+        seg.omega_deg_s * leg.turn_rate_factor,
+    )
 
 
 def _is_idle(seg: Segment) -> bool:

@@ -7,8 +7,9 @@ frozen dataclasses that :mod:`wheelchair_sim.drivers` executes.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+from wheelchair_sim.driver_variation import Variation, read_variation
 from wheelchair_sim.tomlcheck import Table, check_number
 
 DRIVER_KINDS = ("waypoints", "segments", "stand")
@@ -97,6 +98,7 @@ class DriverSpec:
         waypoints: The waypoint script (kind ``"waypoints"``).
         segments: The segments (kind ``"segments"``).
         steps: The stand steps (kind ``"stand"``).
+        variation: How the driving varies from trial to trial (ignored by a stand sweep).
     """
 
     kind: str
@@ -106,6 +108,7 @@ class DriverSpec:
     waypoints: WaypointScript | None = None
     segments: tuple[Segment, ...] = ()
     steps: tuple[StandStep, ...] = ()
+    variation: Variation = field(default_factory=Variation)
 
 
 def _pair(t: Table, name: str, value: object, what: str, unit: str = "") -> tuple[float, ...]:
@@ -206,6 +209,7 @@ def read_driver(t: Table) -> DriverSpec:
     end_stop = t.number("end_stop_s", 2.0, low=0.0, high=60.0, unit="s")
     spec = {"kind": kind, "start": (x, y, math.radians(heading_deg))}
     spec.update(start_delay_s=(low, high), end_stop_s=end_stop)
+    spec["variation"] = read_variation(t, kind)
     if kind == "waypoints":
         spec["waypoints"] = _read_waypoints(t)
     elif kind == "segments":
@@ -220,5 +224,5 @@ def read_driver(t: Table) -> DriverSpec:
             steps.append(_read_step(s))
             s.finish("rpm, duration_s, settle_s")
         spec["steps"] = tuple(steps)
-    t.finish(f"kind, start, start_delay_s, end_stop_s, {_KIND_KEYS[kind]}")
+    t.finish(f"kind, start, start_delay_s, end_stop_s, variation, {_KIND_KEYS[kind]}")
     return DriverSpec(**spec)

@@ -108,24 +108,30 @@ def trial_metrics(
         geometry: The geometry the encoder speeds are computed with (nominal).
 
     Returns:
-        ``(corners, metrics)``: corners as ``{"odometry", "actual", "mark"}`` dicts [m]; the
-        metrics with ``endpoint_error_m`` {dx, dy, norm} [m], ``heading_error_deg`` [deg],
-        ``distance_m``, ``ate_rmse_m`` [m], ``relative_error_per_m`` [m/m],
-        ``drift_percent`` [%], ``duration_s`` [s], ``completed`` (the script ran to its end
-        before the time limit), ``samples``, ``end_truth``,
-        ``end_estimate``, ``corners``, and ``phases`` (turns, wheel-speed runs, stand steps).
+        ``(corners, metrics)``: corners as ``{"odometry", "actual", "mark", "target", "t"}``
+        dicts ([m], ``actual`` the true position at the stop, ``target`` where the person
+        meant to stop, ``t`` [s]); the metrics with ``endpoint_error_m`` {dx, dy, norm} [m],
+        ``heading_error_deg`` [deg], ``distance_m``, ``ate_rmse_m`` [m],
+        ``relative_error_per_m`` [m/m], ``drift_percent`` [%], ``duration_s`` [s],
+        ``completed`` (the script ran to its end before the time limit), ``samples``,
+        ``end_truth``, ``end_estimate``, ``corners``, ``phases`` (turns, wheel-speed runs,
+        stand steps), and ``driving``: whether the driving varied and each mark's or
+        segment's draws (:class:`wheelchair_sim.driver_variation.Leg`).
     """
     m = evaluate(estimate, truth)
     ep = m.end_point
     corners = []
-    for t, mark in driver.corners:
+    for t, mark, target in driver.corners:
         i = _shown_at(estimate, t)
+        # The odometry is compared with where the chair truly stood, not with the mark: a
+        # person stops a few centimetres off it, and the table must not count that as drift.
         actual = [float(np.interp(t, truth.t, truth.x)), float(np.interp(t, truth.t, truth.y))]
         corners.append(
             {
                 "odometry": [float(estimate.x[i]), float(estimate.y[i])],
                 "actual": actual,
                 "mark": [float(mark[0]), float(mark[1])],
+                "target": [float(target[0]), float(target[1])],
                 "t": float(t),
             }
         )
@@ -145,5 +151,9 @@ def trial_metrics(
         "end_estimate": _pose(estimate, len(estimate) - 1),
         "corners": corners,
         "phases": phases,
+        "driving": {
+            "variation": bool(driver.spec.variation.active and driver.legs),
+            "legs": [leg.to_dict() for leg in driver.legs],
+        },
     }
     return corners, metrics

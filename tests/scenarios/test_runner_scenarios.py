@@ -1,5 +1,6 @@
 """Every shipped scenario end to end through the runner, shortened where it helps."""
 
+import itertools
 import math
 
 import numpy as np
@@ -16,7 +17,7 @@ PAPER_END_ERROR_M = math.hypot(0.47, 0.38)  # 0.604 m
 
 @pytest.fixture(scope="module")
 def square():
-    return run_scenario(load_scenario("square-6x6"), trials=2, jobs=1)
+    return run_scenario(load_scenario("square-6x6"), trials=3, jobs=1)
 
 
 def test_square_visits_every_corner_and_closes_within_the_paper(square):
@@ -24,12 +25,23 @@ def test_square_visits_every_corner_and_closes_within_the_paper(square):
         corners = trial.metrics["corners"]
         assert [c["mark"] for c in corners] == [[6, 0], [6, 6], [0, 6], [0, 0]]
         for c in corners:
-            # The driver stops within its 2 cm tolerance plus the coast of a creeping chair
-            # (0.05 m/s with 1 m/s^2 braking coasts 1.25 mm) and the controller's lag.
-            assert math.dist(c["actual"], c["mark"]) < 0.05
-        # Four 6 m sides: 24 m, give or take the few centimetres of each stop.
-        assert trial.metrics["distance_m"] == pytest.approx(24.0, abs=0.2)
-        assert trial.metrics["endpoint_error_m"]["norm"] < PAPER_END_ERROR_M
+            # The person stops where they meant to, a few centimetres off the mark: within the
+            # driver's 2 cm tolerance plus the coast of a creeping chair (0.05 m/s with 1 m/s^2
+            # braking coasts 1.25 mm) and the controller's lag.
+            assert math.dist(c["actual"], c["target"]) < 0.03
+            # The default stop spreads (5 cm along, 3 cm across, truncated at 3 sigma) keep
+            # the target within hypot(0.15, 0.09) = 0.175 m of the mark.
+            assert math.dist(c["target"], c["mark"]) < 0.175
+        # Four sides of about 6 m: straight from stop to stop, give or take the stop
+        # tolerance and the heading corrections.
+        stops = [(0.0, 0.0)] + [tuple(c["target"]) for c in corners]
+        polyline = sum(math.dist(p, q) for p, q in itertools.pairwise(stops))
+        assert polyline == pytest.approx(24.0, abs=0.5)
+        assert trial.metrics["distance_m"] == pytest.approx(polyline, abs=0.05)
+    # The paper's chair ended 0.60 m off after all its calibrations; the twin's realistic
+    # encoders with the default profile do better on average over trials.
+    ends = [t.metrics["endpoint_error_m"]["norm"] for t in square.trials]
+    assert sum(ends) / len(ends) < PAPER_END_ERROR_M
 
 
 def test_square_truth_is_counter_clockwise(square):
@@ -75,9 +87,11 @@ def test_turn_90_turns_to_a_true_90_degrees():
     result = run_scenario(sc, trials=2, jobs=1)
     rows = [r for r in result.tables["heading"].rows if r[0] != "mean"]
     assert [r[0] for r in rows] == [1, 2]
-    for r in rows:
-        # The driver closes the turn on the true heading, to within about half a degree.
-        assert r[1] == pytest.approx(90.0, abs=0.8)
+    for r, trial in zip(rows, result.trials, strict=True):
+        # The driver closes the turn on the true heading, to within about half a degree of
+        # where this trial's person judged 90 degrees to be.
+        (leg,) = trial.metrics["driving"]["legs"]
+        assert r[1] == pytest.approx(90.0 + leg["heading_error_deg"], abs=0.8)
         # The default profile differences counts: no motion is lost, so the estimate is
         # within the twin's turning scrub (a few percent), nowhere near the paper's 28.
         assert r[2] == pytest.approx(r[1], rel=0.1)
@@ -143,7 +157,18 @@ def test_user_path_drives_its_marks():
     # Legs: 8 + 3 + 2.5 + 1.5 = 15 m.
     assert m["distance_m"] == pytest.approx(15.0, abs=0.2)
     assert len(m["corners"]) == 4
-    assert math.dist(m["corners"][-1]["actual"], [5.5, 4.5]) < 0.05
+    (_, _, before, last), leg = m["corners"], m["driving"]["legs"][-1]
+    assert last["mark"] == [5.5, 4.5]
+    # The last leg is short (1.5 m): the person stops on the target along the line (2 cm
+    # tolerance and the coast), but has not steered all the way back onto it after lining up
+    # with a heading error e (the drawn error plus the 1 degree turn tolerance); uncorrected,
+    # that error drifts the chair at most length * sin(e) to the side.
+    dx, dy = (t - s for t, s in zip(last["target"], before["actual"], strict=True))
+    length = math.hypot(dx, dy)
+    ox, oy = (a - t for a, t in zip(last["actual"], last["target"], strict=True))
+    along, across = (ox * dx + oy * dy) / length, (dx * oy - dy * ox) / length
+    assert abs(along) < 0.03
+    assert abs(across) < length * math.sin(math.radians(abs(leg["heading_error_deg"]) + 1.0))
 
 
 def _short_square():
@@ -166,8 +191,10 @@ def test_trials_differ_and_seeds_differ():
     a = run_scenario(sc, trials=2, seed=7, jobs=1)
     c = run_scenario(sc, trials=1, seed=8, jobs=1)
     assert a.trials[0].seed != a.trials[1].seed
-    # The start delay is drawn per trial, so trials start moving at different times.
+    # The start delay is drawn per trial, so trials start moving at different times, and
+    # the person drives each trial differently.
     assert a.trials[0].metrics["duration_s"] != a.trials[1].metrics["duration_s"]
+    assert a.trials[0].metrics["driving"] != a.trials[1].metrics["driving"]
     assert c.trials[0].metrics != a.trials[0].metrics
 
 
