@@ -149,15 +149,23 @@ def _paper(args: argparse.Namespace, base, overrides: dict):
     return profile, header, report
 
 
-def _angles(trial, rad_per_count: float) -> tuple[float, float]:
-    """Left and right wheel angle over a trial, from its counts [rad] (never across epochs)."""
+def _measured(result, rad_per_count: float) -> tuple[list[float], ...]:
+    """Per trial: true distance [m], true heading change [rad], left and right wheel angle [rad].
+
+    The distance is the straight line from start to end; the angles come from the counts,
+    never differenced across epochs.
+    """
     import numpy as np
 
-    s = trial.samples
-    same = s.epoch[1:] == s.epoch[:-1]
-    return tuple(
-        float(np.sum(np.diff(c)[same])) * rad_per_count for c in (s.left_ticks, s.right_ticks)
-    )
+    out: tuple[list[float], ...] = ([], [], [], [])
+    for trial in result.trials:
+        tr, s = trial.truth, trial.samples
+        same = s.epoch[1:] == s.epoch[:-1]
+        out[0].append(math.hypot(tr.x[-1] - tr.x[0], tr.y[-1] - tr.y[0]))
+        out[1].append(float(tr.heading_unwrapped[-1] - tr.heading_unwrapped[0]))
+        for side, counts in ((2, s.left_ticks), (3, s.right_ticks)):
+            out[side].append(float(np.sum(np.diff(counts)[same])) * rad_per_count)
+    return out
 
 
 def _geometry(args: argparse.Namespace, base, overrides: dict):
@@ -195,27 +203,17 @@ def _geometry(args: argparse.Namespace, base, overrides: dict):
         heading_gain=HeadingGain(1.0),
         geometry=nominal,
     )
+    # The straight runs' true heading change is the driver's small corrections: matching it,
+    # not zero, keeps them out of the ratio.
     straight = _run("straight-10m", plain, args, overrides)
-    dist, turn, phl, phr = [], [], [], []
-    for trial in straight.trials:
-        tr = trial.truth
-        dist.append(math.hypot(tr.x[-1] - tr.x[0], tr.y[-1] - tr.y[0]))
-        turn.append(float(tr.heading_unwrapped[-1] - tr.heading_unwrapped[0]))
-        left, right = _angles(trial, rpc)
-        phl.append(left)
-        phr.append(right)
+    dist, turn, phl, phr = _measured(straight, rpc)
     ratio = fit_radius_ratio(turn, dist, phl, phr, rl, rr, b)
     scale = fit_radius_scale(dist, phl, phr, rl, rr * ratio.value)
     ml, mr = scale.value, scale.value * ratio.value
     radii = dataclasses.replace(nominal, left_radius_multiplier=ml, right_radius_multiplier=mr)
     turned = _run("turn-90", dataclasses.replace(plain, geometry=radii), args, overrides)
-    yaw, tl, tr_ = [], [], []
-    for trial in turned.trials:
-        yaw.append(float(trial.truth.heading_unwrapped[-1] - trial.truth.heading_unwrapped[0]))
-        left, right = _angles(trial, rpc)
-        tl.append(left)
-        tr_.append(right)
-    sep = fit_separation_multiplier(yaw, tl, tr_, radii.left_radius_m, radii.right_radius_m, b)
+    _, yaw, tl, tr = _measured(turned, rpc)
+    sep = fit_separation_multiplier(yaw, tl, tr, radii.left_radius_m, radii.right_radius_m, b)
     profile = dataclasses.replace(
         plain,
         geometry=dataclasses.replace(radii, separation_multiplier=sep.value),
