@@ -74,8 +74,9 @@ def _trial_steps(scenario: Scenario, seed: int) -> Iterator[tuple[Any, Any, list
         seed=seed,
     )
     twin.reset(*scenario.driver.start)
-    # The driver's draws (start delay) come from a stream of their own, so that a change in
-    # how the encoder model uses random numbers leaves the driving unchanged.
+    # The driver's draws (the start delay, and from a stream spawned off it each mark's or
+    # segment's variation) come from a stream of their own, so that a change in how the
+    # encoder model uses random numbers leaves the driving unchanged.
     rng = np.random.default_rng(np.random.SeedSequence(entropy=seed, spawn_key=(1,)))
     driver = make_driver(scenario.driver, scenario.control_dt_s, rng)
     yield twin, driver, []

@@ -25,6 +25,11 @@ Schema (every key is checked; an unknown key, a wrong type or an impossible valu
     start = [0.0, 0.0, 0.0]      # start pose: x [m], y [m], heading [deg]
     start_delay_s = 1.0          # standing still before moving [s]; [low, high] draws per trial
     end_stop_s = 2.0             # standing still after the script [s]
+    variation = true             # per-trial variation of the driving, or false for the exact
+                                 #   script; a [driver.variation] table sets its spreads:
+    # speed_spread [-], turn_rate_spread [-], stop_along_m [m], stop_across_m [m],
+    # heading_error_deg [deg], pause_spread [-], duration_spread [-] (standard deviations;
+    # wheelchair_sim.driver_variation, scenarios/README.md)
 
     # kind = "waypoints": drive to each mark, stopping and turning in place at each
     waypoints = [[6, 0], [6, 6]] # marks on the floor, [x, y] in metres

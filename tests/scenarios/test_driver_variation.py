@@ -1,7 +1,9 @@
 """Trial-to-trial variation of the driving: the draws, their statistics, and the switch off."""
 
+import dataclasses
 import itertools
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -209,3 +211,23 @@ def test_segment_twists_vary_and_measured_or_wheel_segments_stay_exact():
     # the driver's 0.2 degree tolerance and the chair's settling.
     assert turned["command_deg"] == 90.0
     assert turned["actual_deg"] == pytest.approx(90.0 + turn["heading_error_deg"], abs=0.5)
+
+
+def test_the_readme_documents_every_spread_with_its_default():
+    readme = (Path(__file__).resolve().parents[2] / "scenarios" / "README.md").read_text()
+    section = readme.split("`[driver.variation]`", 1)[1].split("\n\n", 2)[2]
+    rows = [line.split("|")[1:4] for line in section.splitlines() if line.startswith("| `")]
+    documented = {key.strip().strip("`"): default.strip() for key, _, default in rows}
+    defaults = Variation()
+    assert set(documented) == {f.name for f in dataclasses.fields(Variation)}
+    for key, text in documented.items():
+        expected = getattr(defaults, key)
+        assert (text == "true") if isinstance(expected, bool) else float(text) == expected, key
+
+
+def test_overrides_set_one_spread_or_switch_it_off():
+    sc = _short_square(**{"driver.variation.speed_spread": 0.2})
+    assert sc.driver.variation == Variation(speed_spread=0.2)
+    assert _short_square(**{"driver.variation": False}).driver.variation == OFF
+    stand = load_scenario("tachometer-sweep")
+    assert not stand.driver.variation.active
