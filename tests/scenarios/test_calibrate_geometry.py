@@ -113,15 +113,16 @@ def test_run_accepts_the_profile_and_the_square_legs_read_true(calibrated, tmp_p
             true_leg = np.linalg.norm(act[i + 1] - act[i])
             read = np.linalg.norm(odo[i + 1] - odo[i])
             assert true_leg == pytest.approx(6.0, abs=0.1)
-            # What the calibration cannot take out: each leg stops and starts, the straight run
-            # once per 10 m, a leg once per 6 m, and what differs there scales with 1/6 - 1/10
-            # of the distance: longitudinal slip (at most 0.1% up to motor saturation, over the
-            # ~2 m of ramps), load moving between drive wheels and casters as the chair
-            # pitches (tyre deflection +-40% of 2.3 mm over those ramps: 0.6% of 2 m), the
-            # crawl below 0.15 m/s that reads under 2% (v^2/2a = 2 cm per ramp), and the
-            # 3-4 mm the casters push base_link in a corner turn, which the wheels never see.
-            # Together 0.02 + 0.08 + 0.01 + 0.07 = under 0.2%; 0.5% leaves room for the
-            # driver's stop spread, and the nominal profile reads 3.6% long.
+            # What the calibration cannot take out is what happens per start and stop, once
+            # per 10 m in the straight run and once per 6 m in a leg, and what the wheels never
+            # see. Per start and stop: longitudinal slip, at most 0.1% over the ~1.5 m of speed
+            # ramps (1.5 mm); load moving to the drive wheels when speeding up (+81 N at the
+            # controller's 1 m/s^2, over 0.5 m) and off them when braking (-40 N at the
+            # driver's 0.5 m/s^2, over 1 m), +-0.27% and -0.13% of that travel, which cancel
+            # to 0.1 mm; the crawl below 0.15 m/s reading under 2% (v^2/2a: 33 mm), 0.7 mm.
+            # Unseen: the casters push base_link 3-4 mm in a corner turn. Together under 6 mm
+            # on a 6 m leg, 0.1%; the bound keeps a factor 5 on it. Uncalibrated, the same
+            # legs read 3.8% long.
             assert read / true_leg == pytest.approx(1.0, abs=5e-3), (i, read, true_leg)
 
 
