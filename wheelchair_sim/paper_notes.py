@@ -68,7 +68,8 @@ def _turn_notes(turns: dict) -> list[str]:
             f"The paper's scatter (std {paper['std_deg']:.1f} deg) is larger than the twin's "
             f"with (a)+(b) (std {ab['std_deg']:.1f} deg; {hyp['none']['std_deg']:.1f} deg with "
             "nothing lost, on the same encoder streams). The twin's trials are one closed-loop "
-            f"turn with a start delay of {delay}, and the encoders' random errors; the rest of "
+            f"turn with a start delay of {delay}, a turn rate and end heading drawn per trial "
+            "(the scenario's [driver.variation]), and the encoders' random errors; the rest of "
             "the paper's spread would come from how each of its turns was driven and read."
         )
     after = turns["paper_profile_after_gain"]

@@ -89,9 +89,11 @@ def test_turn_trials_and_hypotheses(outcome):
     for plain, lossy in (("none", "b"), ("a", "a+b")):
         for x, y in zip(hyp[plain]["trials_deg"], hyp[lossy]["trials_deg"], strict=True):
             assert y == pytest.approx(x / math.pi, abs=2e-4)
-    # With nothing lost, a true 90-degree turn reads within a few degrees of 90 (scrub and the
-    # encoders' few-percent scale error), far from the paper's 28.
-    assert turns["truth"]["mean_deg"] == pytest.approx(90.0, abs=1.0)
+    # Each trial's person stops the turn within 3 x 1.5 deg of 90 (turn-90's heading error is a
+    # normal cut off at three of its 1.5 deg spreads), so the true mean is within 4.5 deg of 90.
+    # With nothing lost, a turn reads within a few degrees of that (scrub and the encoders'
+    # few-percent scale error), far from the paper's 28.
+    assert turns["truth"]["mean_deg"] == pytest.approx(90.0, abs=4.5 + 0.5)
     assert hyp["none"]["mean_deg"] == pytest.approx(90.0, abs=5.0)
     assert not hyp["none"]["lands_near_paper"]
 
@@ -112,9 +114,11 @@ def test_square_end_points(outcome):
         assert variant["end_norm_m"] == pytest.approx(
             math.hypot(variant["end_dx_m"], variant["end_dy_m"]), abs=1e-3
         )
-        # The driver steers by ground truth: every actual corner is on its mark.
+        # The driver steers by ground truth and stops where a person would: within three of
+        # the 0.05 m along / 0.03 m across spreads of the mark, hypot(0.15, 0.09) = 0.175 m,
+        # plus the follower's 3 cm stopping tolerance.
         for c, mark in zip(variant["corners"], [(6, 0), (6, 6), (0, 6), (0, 0)], strict=True):
-            assert math.dist(c["actual"], mark) < 0.1
+            assert math.dist(c["actual"], mark) < 0.175 + 0.03
     # The paper profile's gain of 3.21 on top of the 90 deg per corner: (b) restores it.
     assert sq["twin"]["paper"]["heading_gain"] == pytest.approx(90 / 28, abs=1e-4)
     assert sq["twin"]["paper+b"]["heading_gain"] == pytest.approx(90 / 28 / math.pi, abs=1e-4)
