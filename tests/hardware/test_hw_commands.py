@@ -10,6 +10,7 @@ import pytest
 
 from hardware.serial_source import SerialSource
 from odometry.samples import EncoderSample
+from tests.hardware.proc_helpers import interruptible
 from wheelchair_sim.cli import main
 
 
@@ -128,6 +129,7 @@ def test_virtual_chair_command_serves_a_scenario_and_takes_fault_commands(tmp_pa
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=interruptible,
     )
     try:
         deadline = time.monotonic() + 30

@@ -14,6 +14,7 @@ from hardware import rawlog
 from hardware.session import OdometrySession, read_poses
 from odometry.profile import load_profile
 from odometry.samples import EncoderSample
+from tests.hardware.proc_helpers import interruptible
 from wheelchair_sim.cli import main
 from wheelchair_sim.virtual_chair import Fault, VirtualChair
 
@@ -43,7 +44,9 @@ def run_live_until_drained(chair, live_args, stop, file_limit=None):
     cmd = [sys.executable, "-m", "wheelchair_sim", "live", *live_args]
     if file_limit is not None:
         cmd = [sys.executable, "-c", LIMITED, str(file_limit), *cmd]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=interruptible
+    )
     try:
         chair.start()  # fast mode: waits for `live` to open the port
         deadline = time.monotonic() + 60
