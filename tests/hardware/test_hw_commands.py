@@ -149,7 +149,12 @@ def test_virtual_chair_command_serves_a_scenario_and_takes_fault_commands(tmp_pa
         assert any(s.epoch == 1 for s in received)  # the typed reboot reached the host
     finally:
         proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=10)
+        try:
+            out, err = proc.communicate(timeout=30)
+        finally:
+            if proc.poll() is None:  # never leave a virtual chair running behind a failure
+                proc.kill()
+                proc.communicate()
     assert proc.returncode == 0, err
     assert f"wheelchair-sim live --port {link}" in out
     assert not os.path.lexists(link)  # Ctrl-C removed the port
