@@ -32,20 +32,38 @@ def send(rec: Any, entity: str, t: Any, columns: Any) -> None:
     rec.send_columns(entity, indexes=[rr.TimeColumn(TIMELINE, duration=times(t))], columns=columns)
 
 
-def blueprint() -> Any:
-    """The default layout embedded in every recording: 3D view left, plots and events right."""
+def layout(scene_name: str, plots: list[tuple[str, str]]) -> Any:
+    """The project's layout: a 3D view left; time series, then the event log, right.
+
+    Args:
+        scene_name: Title of the 3D view of ``world``.
+        plots: ``(entity origin, title)`` of each time-series view, top to bottom.
+
+    Returns:
+        An ``rrb.Blueprint`` to embed with ``save(path, default_blueprint=...)``.
+    """
     import rerun.blueprint as rrb
 
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="chair and paths"),
+            rrb.Spatial3DView(origin="world", name=scene_name),
             rrb.Vertical(
-                rrb.TimeSeriesView(origin="wheel_speeds", name="true wheel speeds [rad/s]"),
-                rrb.TimeSeriesView(origin="errors/position_m", name="position error [m]"),
-                rrb.TimeSeriesView(origin="errors/heading_deg", name="heading error [deg]"),
+                *(rrb.TimeSeriesView(origin=origin, name=name) for origin, name in plots),
                 rrb.TextLogView(origin="events", name="events"),
             ),
             column_shares=[3, 2],
         ),
         collapse_panels=True,
+    )
+
+
+def blueprint() -> Any:
+    """The default layout embedded in every recording: 3D view left, plots and events right."""
+    return layout(
+        "chair and paths",
+        [
+            ("wheel_speeds", "true wheel speeds [rad/s]"),
+            ("errors/position_m", "position error [m]"),
+            ("errors/heading_deg", "heading error [deg]"),
+        ],
     )

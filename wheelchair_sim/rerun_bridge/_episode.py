@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from wheelchair_sim.rerun_bridge._common import APP_ID, send
+from wheelchair_sim.rerun_bridge._common import APP_ID, layout, send
 
 _WAYPOINT_RGB = (30, 200, 60)
 #: Waypoints are drawn this far above the floor [m], above the paths.
@@ -25,21 +25,14 @@ _WAYPOINT_RADIUS_M = 0.1
 
 def episode_blueprint() -> Any:
     """The layout of an episode: 3D view left; reward, joystick, errors and events right."""
-    import rerun.blueprint as rrb
-
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="chair, paths, waypoints"),
-            rrb.Vertical(
-                rrb.TimeSeriesView(origin="env/reward", name="reward [-]"),
-                rrb.TimeSeriesView(origin="env/action", name="joystick [-]"),
-                rrb.TimeSeriesView(origin="errors/position_m", name="odometry error [m]"),
-                rrb.TimeSeriesView(origin="wheel_speeds", name="true wheel speeds [rad/s]"),
-                rrb.TextLogView(origin="events", name="events"),
-            ),
-            column_shares=[3, 2],
-        ),
-        collapse_panels=True,
+    return layout(
+        "chair, paths, waypoints",
+        [
+            ("env/reward", "reward [-]"),
+            ("env/action", "joystick [-]"),
+            ("errors/position_m", "odometry error [m]"),
+            ("wheel_speeds", "true wheel speeds [rad/s]"),
+        ],
     )
 
 
